@@ -1,0 +1,39 @@
+# Two commands do everything on a fresh machine: `make demo` and `make test`.
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+
+.PHONY: demo test test-slow lint bench domains clean
+
+$(STAMP): pyproject.toml
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install -q -e ".[dev]"
+	touch $(STAMP)
+
+demo: $(STAMP)
+	$(BIN)/tamp generate --pieces 10 --seed 1 -o build/demo.json
+	$(BIN)/tamp belief build/demo.json
+	$(BIN)/tamp plan build/demo.json --planner fast-downward-opt
+
+test: $(STAMP)
+	$(BIN)/ruff check tamp tests bench
+	$(BIN)/ruff format --check tamp tests bench
+	$(BIN)/mypy tamp
+	$(BIN)/python -m pytest
+
+test-slow: $(STAMP)
+	$(BIN)/python -m pytest -m slow
+
+lint: $(STAMP)
+	$(BIN)/ruff check --fix tamp tests bench
+	$(BIN)/ruff format tamp tests bench
+
+domains: $(STAMP)
+	$(BIN)/python -m tamp.examples write domains/shape_sorter
+
+bench: $(STAMP)
+	$(BIN)/python bench/planners.py
+
+clean:
+	rm -rf $(VENV) build .pytest_cache .mypy_cache .ruff_cache

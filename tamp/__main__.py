@@ -1,0 +1,5 @@
+"""Allow ``python -m tamp``."""
+
+from tamp.cli import main
+
+raise SystemExit(main())

@@ -1,0 +1,31 @@
+"""The one exception root of tamp and its few specific kinds.
+
+Every error a user can cause (a bad file, a bad option, an unsupported planner request)
+is a ``TampError``; the CLI prints its message on one line and exits with code 2.
+"""
+
+
+class TampError(Exception):
+    """Root of every error tamp raises on purpose."""
+
+
+class InstanceError(TampError):
+    """A problem instance is malformed; the message names the file, field and value."""
+
+    def __init__(self, field: str, message: str, source: str | None = None) -> None:
+        self.field = field
+        self.source = source
+        where = f"{source}: " if source else ""
+        super().__init__(f"{where}field '{field}': {message}")
+
+
+class EncodingError(TampError):
+    """An instance cannot be encoded (e.g. an impossible belief context)."""
+
+
+class PlannerError(TampError):
+    """A planner cannot be used as asked (unknown name, unsupported encoding)."""
+
+
+class UnsupportedError(PlannerError):
+    """A planner was asked to solve an encoding it cannot handle."""
