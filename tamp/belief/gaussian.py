@@ -54,7 +54,7 @@ def fuse(
 def _same_kind(value: float | FloatArray, *like: float | FloatArray) -> float | FloatArray:
     """Return ``value`` as a float when every ``like`` is a scalar, else as a float array."""
     if all(np.ndim(x) == 0 for x in like):
-        return float(value)  # type: ignore[arg-type]
+        return float(value)
     return np.array(value, dtype=float)
 
 

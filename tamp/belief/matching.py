@@ -1,0 +1,143 @@
+"""Identity belief: similarity sharpening, Sinkhorn matrix scaling and entropies.
+
+Thesis equation 5.2 (sharpening), Algorithm 1 (matrix scaling, 4.13-4.17), Algorithm 4
+(update after a match, with the thesis's column typo fixed) and 4.19-4.21 (entropies);
+P(M) as belief-domain.md section 3 defines it.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+FloatArray = NDArray[np.float64]
+
+
+def _square_nonnegative(B: ArrayLike, name: str = "B") -> FloatArray:
+    """B as a float array, checked to be square, finite and non-negative."""
+    A = np.array(B, dtype=float)
+    if A.ndim != 2 or A.shape[0] != A.shape[1]:
+        raise ValueError(f"{name} must be a square matrix, got shape {A.shape}")
+    if not np.all(np.isfinite(A)) or np.any(A < 0.0):
+        raise ValueError(f"{name} must have finite non-negative entries")
+    return A
+
+
+def sharpen(S: ArrayLike, p: float) -> FloatArray:
+    """Sharpened similarities B = S ** p elementwise, equation 5.2."""
+    A = np.array(S, dtype=float)
+    if np.any(A < 0.0):
+        raise ValueError("similarities must be non-negative")
+    return np.asarray(A**p, dtype=float)
+
+
+def row_normalise(B: ArrayLike) -> FloatArray:
+    """Each row divided by its sum (the naive alternative, thesis 4.18)."""
+    A = np.array(B, dtype=float)
+    sums = A.sum(axis=1, keepdims=True)
+    if np.any(sums == 0.0):
+        raise ValueError("cannot normalise an all-zero row")
+    return np.asarray(A / sums, dtype=float)
+
+
+def sinkhorn(B: ArrayLike, tol: float = 1e-12, max_rounds: int = 100_000) -> FloatArray:
+    """Doubly stochastic scaling of B, Algorithm 1 (4.15).
+
+    Alternately normalises rows then columns until the largest deviation of a row or
+    column sum from 1 is below ``tol`` or ``max_rounds`` rounds have run. Zero entries
+    stay zero, so block-diagonal matrices (colour blocks) scale block by block. An
+    all-zero row or column has no scaling and raises ValueError.
+    """
+    N = _square_nonnegative(B)
+    if N.size == 0:
+        return N
+    if np.any(N.sum(axis=1) == 0.0) or np.any(N.sum(axis=0) == 0.0):
+        raise ValueError("cannot scale a matrix with an all-zero row or column")
+    for _ in range(max_rounds):
+        N /= N.sum(axis=1, keepdims=True)
+        N /= N.sum(axis=0, keepdims=True)
+        error = max(
+            float(np.max(np.abs(N.sum(axis=1) - 1.0))),
+            float(np.max(np.abs(N.sum(axis=0) - 1.0))),
+        )
+        if error < tol:
+            break
+    return N
+
+
+def _check_pairs(pairs: Iterable[tuple[int, int]], n: int) -> list[tuple[int, int]]:
+    """The committed pairs as a list, checked for range and for conflicts."""
+    result: list[tuple[int, int]] = []
+    rows: set[int] = set()
+    cols: set[int] = set()
+    for i, j in pairs:
+        if not (0 <= i < n and 0 <= j < n):
+            raise ValueError(f"pair ({i}, {j}) is out of range for {n} blobs")
+        if i in rows or j in cols:
+            raise ValueError(f"pair ({i}, {j}) conflicts with another committed pair")
+        rows.add(i)
+        cols.add(j)
+        result.append((i, j))
+    return result
+
+
+def match_probabilities(B: ArrayLike, committed: Iterable[tuple[int, int]] = ()) -> FloatArray:
+    """P(M) for the committed pairs M (belief-domain.md section 3).
+
+    Committed rows are unit vectors at their shape, committed columns are zero
+    elsewhere, and the uncommitted block is the Sinkhorn scaling of (sharpened) B
+    restricted to it. Raises ValueError on conflicting pairs or an all-zero row or
+    column in the remaining block.
+    """
+    A = _square_nonnegative(B)
+    n = A.shape[0]
+    pairs = _check_pairs(committed, n)
+    P = np.zeros_like(A)
+    for i, j in pairs:
+        P[i, j] = 1.0
+    taken_rows = {i for i, _ in pairs}
+    taken_cols = {j for _, j in pairs}
+    rows = [i for i in range(n) if i not in taken_rows]
+    cols = [j for j in range(n) if j not in taken_cols]
+    if rows:
+        block = np.ix_(rows, cols)
+        P[block] = sinkhorn(A[block])
+    return P
+
+
+def update_probabilities(P: ArrayLike, i: int, j: int) -> FloatArray:
+    """P after matching blob i with shape j, Algorithm 4 (zeroing row i and column j)."""
+    Q = _square_nonnegative(P, "P")
+    n = Q.shape[0]
+    if not (0 <= i < n and 0 <= j < n):
+        raise ValueError(f"pair ({i}, {j}) is out of range for {n} blobs")
+    Q[i, :] = 0.0
+    Q[:, j] = 0.0
+    Q[i, j] = 1.0
+    return sinkhorn(Q)
+
+
+def entropy_bits(row: ArrayLike) -> float:
+    """Entropy in bits of a probability row, equations 4.19/4.20 (0 log 0 = 0)."""
+    r = np.clip(np.asarray(row, dtype=float), 0.0, None)
+    nz = r[r > 0.0]
+    return max(0.0, float(-np.sum(nz * np.log2(nz))))
+
+
+def normalised_entropy(row: ArrayLike) -> float:
+    """Normalised entropy eta = H / log2(n_a), equation 4.21; 0 when n_a <= 1."""
+    r = np.clip(np.asarray(row, dtype=float), 0.0, None)
+    n_a = int(np.count_nonzero(r > 0.0))
+    if n_a <= 1:
+        return 0.0
+    return min(1.0, max(0.0, entropy_bits(r) / math.log2(n_a)))
+
+
+def is_most_likely(P: ArrayLike, i: int, j: int, tol: float = 1e-9) -> bool:
+    """ML(i, j): P[i, j] > 0 and within tol of row i's maximum (ties allowed)."""
+    A = np.asarray(P, dtype=float)
+    value = float(A[i, j])
+    return value > 0.0 and value >= float(np.max(A[i])) - tol
