@@ -179,7 +179,9 @@ def load(path: str | Path) -> Instance:
     try:
         data = json.loads(text)
     except json.JSONDecodeError as e:
-        raise InstanceError("<file>", f"invalid JSON at line {e.lineno}: {e.msg}", str(path)) from None
+        raise InstanceError(
+            "<file>", f"invalid JSON at line {e.lineno}: {e.msg}", str(path)
+        ) from None
     try:
         return from_dict(data)
     except InstanceError as e:
@@ -427,7 +429,9 @@ def _validate_params(p: Params) -> None:
 def _validate_similarity(inst: Instance) -> None:
     n = inst.n
     if len(inst.similarity) != n:
-        raise InstanceError("similarity", f"must have {n} rows (one per blob), got {len(inst.similarity)}")
+        raise InstanceError(
+            "similarity", f"must have {n} rows (one per blob), got {len(inst.similarity)}"
+        )
     for i, row in enumerate(inst.similarity):
         if len(row) != n:
             raise InstanceError(f"similarity[{i}]", f"must have {n} entries, got {len(row)}")
@@ -478,7 +482,9 @@ def _validate_init(inst: Instance) -> None:
             "init.rotation_observations", f"must be non-negative, got {init.rotation_observations}"
         )
     if init.picker not in PICKER_POSES:
-        raise InstanceError("init.picker", f"must be one of {', '.join(PICKER_POSES)}, got {init.picker!r}")
+        raise InstanceError(
+            "init.picker", f"must be one of {', '.join(PICKER_POSES)}, got {init.picker!r}"
+        )
     if init.catcher != "neutral" and not (
         init.catcher.startswith("cavity:") and init.catcher[7:] in SHAPE_COLOURS
     ):

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -120,7 +121,7 @@ def test_g_of_g_inv(y: float) -> None:
 def test_g_is_increasing() -> None:
     xs = np.linspace(0.0, 5.0, 501)
     values = [g(float(x)) for x in xs]
-    assert all(b > a for a, b in zip(values, values[1:], strict=False) if b < 1.0)
+    assert all(b > a for a, b in itertools.pairwise(values) if b < 1.0)
 
 
 def test_eps_3d_values() -> None:

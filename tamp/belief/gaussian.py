@@ -47,7 +47,9 @@ def fuse(
     if math.isinf(obs_var):
         return _same_kind(mean, mean), var
     total = var + obs_var
-    new_mean = (obs_var * np.asarray(mean, dtype=float) + var * np.asarray(obs, dtype=float)) / total
+    new_mean = (
+        obs_var * np.asarray(mean, dtype=float) + var * np.asarray(obs, dtype=float)
+    ) / total
     return _same_kind(new_mean, mean, obs), var * obs_var / total
 
 

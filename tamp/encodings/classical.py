@@ -11,15 +11,15 @@ UP engine can take it:
 - no negative preconditions, disjunctions or quantifiers (pyperplan is STRIPS only),
   and every fluent is false by default, so only true facts are written out.
 
-Costs come in three flavours: ``real`` (exact floats as Fractions; the validated,
-reported cost), ``integer`` (scaled by ``COST_SCALE`` and rounded, for Fast Downward,
-SymK and Aries, which take only integer costs) and ``none`` (no metric, for the
-cost-blind planners).
+Costs come in four flavours: ``real`` (exact floats as Fractions; the validated,
+reported cost), ``integer`` (scaled by ``COST_SCALE`` and rounded, for Fast Downward
+and SymK, which take only integer costs), ``constant`` (integer, and compiled into
+one constant-cost action per cost level, for Aries: see split.py) and ``none`` (no
+metric, for the cost-blind planners).
 """
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Literal
@@ -37,9 +37,10 @@ from unified_planning.shortcuts import BoolType, IntType, RealType, UserType
 
 from tamp.belief import levels
 from tamp.encodings.contexts import belief_graph
+from tamp.encodings.split import split_costs
 from tamp.instance import Instance
 
-CostMode = Literal["real", "integer", "none"]
+CostMode = Literal["real", "integer", "constant", "none"]
 COST_SCALE = 10**6
 PICKER_TARGETS = ("neutral", "show")
 
@@ -76,7 +77,7 @@ class _Cost:
         self.mode = mode
 
     def __call__(self, value: float) -> Fraction | int:
-        if self.mode == "integer":
+        if self.mode in ("integer", "constant"):
             return round(value * COST_SCALE)
         return Fraction(value)
 
@@ -91,7 +92,7 @@ def build_domain(problem: Problem, inst: Instance, mode: CostMode) -> dict[str, 
     lv = level_bounds(inst)
     p = inst.params
     cost = _Cost(mode)
-    number = IntType() if mode == "integer" else RealType()
+    number = IntType() if mode in ("integer", "constant") else RealType()
 
     robot, pose, blob, shape = (UserType(t) for t in ("robot", "pose", "blob", "shape"))
     klevel, mlevel = UserType("klevel"), UserType("mlevel")
@@ -119,8 +120,14 @@ def build_domain(problem: Problem, inst: Instance, mode: CostMode) -> dict[str, 
     hand_empty = fluent("hand_empty")
     committed, cleared = fluent("committed", d=blob, s=shape), fluent("cleared", d=blob, s=shape)
     ctx = fluent("ctx", c=context)
-    step_from, step_to = fluent("step_from", t=step, c=context), fluent("step_to", t=step, c=context)
-    step_blob, step_shape = fluent("step_blob", t=step, d=blob), fluent("step_shape", t=step, s=shape)
+    step_from, step_to = (
+        fluent("step_from", t=step, c=context),
+        fluent("step_to", t=step, c=context),
+    )
+    step_blob, step_shape = (
+        fluent("step_blob", t=step, d=blob),
+        fluent("step_shape", t=step, s=shape),
+    )
     can_insert, can_ask = fluent("can_insert", t=step), fluent("can_ask", t=step)
 
     costs: dict[str, Fluent] = {}
@@ -214,16 +221,16 @@ def build_domain(problem: Problem, inst: Instance, mode: CostMode) -> dict[str, 
         init(hand_empty(), True)
     for name in graph.initial:
         init(ctx(ctxs[name]), True)
-    for b, s in st.committed:
-        init(committed(blobs[b], shapes[s]), True)
+    for b_id, s_id in st.committed:
+        init(committed(blobs[b_id], shapes[s_id]), True)
     confirmed = set(st.confirmed)
     S = inst.S
-    for i, b in enumerate(inst.blobs):
-        for j, s in enumerate(inst.shapes):
-            if S[i, j] > p.b_min or (b.id, s.id) in confirmed:
-                init(cleared(blobs[b.id], shapes[s.id]), True)
-    for b in inst.blobs:
-        problem.add_goal(inserted(blobs[b.id]))
+    for i, bl in enumerate(inst.blobs):
+        for j, sh in enumerate(inst.shapes):
+            if S[i, j] > p.b_min or (bl.id, sh.id) in confirmed:
+                init(cleared(blobs[bl.id], shapes[sh.id]), True)
+    for bl in inst.blobs:
+        problem.add_goal(inserted(blobs[bl.id]))
 
     # Actions.
     picker, catcher = robots["picker"], robots["catcher"]
@@ -323,8 +330,9 @@ def build_domain(problem: Problem, inst: Instance, mode: CostMode) -> dict[str, 
         a.add_effect(m_at(m), False)
         a.add_effect(m_at(ms["m0"]), True)
 
-    def insert_preconditions(a: InstantaneousAction, d: Parameter, s: Parameter, m: Parameter,
-                             o: Parameter) -> None:
+    def insert_preconditions(
+        a: InstantaneousAction, d: Parameter, s: Parameter, m: Parameter, o: Parameter
+    ) -> None:
         for pre in (
             robot_at(picker, neutral),
             robot_at(catcher, o),
@@ -339,8 +347,14 @@ def build_domain(problem: Problem, inst: Instance, mode: CostMode) -> dict[str, 
     a = action("insert", d=blob, s=shape, t=step, c=context, c2=context, m=mlevel, o=pose)
     d, s, t, c, c2, m, o = a.parameters
     insert_preconditions(a, d, s, m, o)
-    for pre in (ctx(c), can_insert(t), step_from(t, c), step_to(t, c2), step_blob(t, d),
-                step_shape(t, s)):
+    for pre in (
+        ctx(c),
+        can_insert(t),
+        step_from(t, c),
+        step_to(t, c2),
+        step_blob(t, d),
+        step_shape(t, s),
+    ):
         a.add_precondition(pre)
     insert_effects(a, d, m)
     a.add_effect(ctx(c), False)
@@ -364,6 +378,9 @@ def build_domain(problem: Problem, inst: Instance, mode: CostMode) -> dict[str, 
 
 def encode_classical(inst: Instance, mode: CostMode = "real") -> Problem:
     """The classical planning problem of ``inst`` (goal: every blob inserted)."""
-    problem = Problem("shape_sorter_" + re.sub(r"[^a-z0-9_]", "_", inst.name.lower()))
+    # One name for every instance, so all instances share one domain.pddl.
+    problem = Problem("shape_sorter")
     build_domain(problem, inst, mode)
+    if mode == "constant":
+        split_costs(problem)
     return problem

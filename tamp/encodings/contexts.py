@@ -11,8 +11,8 @@ has at most 34 partial matchings and in practice far fewer are reachable.
 from __future__ import annotations
 
 from collections import deque
-from itertools import permutations
 from dataclasses import dataclass
+from itertools import permutations
 
 import numpy as np
 

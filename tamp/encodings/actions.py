@@ -1,0 +1,50 @@
+"""Between encoded action instances and the domain's actions (belief-domain.md section 4).
+
+An encoded action carries bookkeeping parameters (belief levels, contexts, steps,
+the pose it leaves); the domain action is what a robot or the executive does:
+``observe_table``, ``pick(d1)``, ``assume_pose(catcher, cavity:star5)``, ...
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class GroundAction:
+    """An encoded action instance as plain names (safe to send between processes)."""
+
+    name: str
+    args: tuple[str, ...]
+
+    def __str__(self) -> str:
+        return f"{self.name}({', '.join(self.args)})"
+
+
+@dataclass(frozen=True)
+class DomainAction:
+    name: str
+    args: tuple[str, ...] = ()
+
+    def __str__(self) -> str:
+        return f"{self.name}({', '.join(self.args)})" if self.args else self.name
+
+
+def _pose(obj: str) -> str:
+    return f"cavity:{obj[len('cavity_') :]}" if obj.startswith("cavity_") else obj
+
+
+def to_domain(action: GroundAction) -> DomainAction:
+    """Drop the bookkeeping parameters of an encoded action."""
+    n, a = action.name, action.args
+    if n == "assume_pose":
+        return DomainAction(n, (a[0], _pose(a[2])))
+    if n == "observe_table":
+        return DomainAction(n)
+    if n in ("pick", "show_blob"):
+        return DomainAction(n, (a[0],))
+    if n == "receive_feedback":
+        return DomainAction(n, (a[0], a[1]))
+    if n in ("insert", "insert_committed"):
+        return DomainAction("insert", (a[0], a[1]))
+    raise ValueError(f"not an action of the shape-sorter domain: {action}")

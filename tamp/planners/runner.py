@@ -1,0 +1,220 @@
+"""Run any registered planner on an instance, isolated, and validate what it returns.
+
+Each solve runs in a child process that leads its own process group, so a planner
+that crashes, hangs or ignores its timeout (tamer, pyperplan) is killed with all its
+subprocesses and never takes the caller down. The child sends back plain action
+names; the parent re-binds them to the real-cost classical problem and replays them
+with UP's ``SequentialPlanValidator``: the status and cost reported are the
+validated ones, and a plan that fails validation is ``invalid-plan``.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import multiprocessing as mp
+import os
+import resource
+import signal
+import time
+import warnings
+from dataclasses import dataclass
+from multiprocessing.connection import Connection
+from typing import Any
+
+from unified_planning.engines import SequentialPlanValidator, ValidationResultStatus
+from unified_planning.model import Problem
+from unified_planning.plans import ActionInstance, SequentialPlan
+from unified_planning.shortcuts import OneshotPlanner, get_environment
+
+from tamp.encodings.actions import GroundAction, to_domain
+from tamp.encodings.classical import CostMode, encode_classical
+from tamp.encodings.htn import encode_htn
+from tamp.encodings.split import original_name
+from tamp.instance import Instance, dumps, loads
+from tamp.planners.registry import PlannerSpec, get_planner
+from tamp.planners.results import PlanResult, Status
+
+# Extra seconds a planner gets beyond its timeout before its process group is killed.
+GRACE_S = 5.0
+
+
+def setup_environment(engine: str | None = None) -> None:
+    """Register the engines UP's defaults miss (idempotent) and silence the banners."""
+    env = get_environment()
+    env.credits_stream = None
+    with warnings.catch_warnings():
+        # up_lpg imports pkg_resources, deprecated but pinned on purpose (pyproject.toml).
+        warnings.filterwarnings("ignore", message="pkg_resources is deprecated")
+        names = set(env.factory.engines)
+    if "aries-opt" not in names:
+        env.factory.add_engine("aries-opt", "up_aries", "AriesOpt")
+    if "lpg" not in names:
+        env.factory.add_engine("lpg", "up_lpg.lpg_planner", "LPGEngine")
+    if engine == "tamp-htn" and engine not in names:
+        from tamp.planners.htn_engine import register
+
+        register(env)
+
+
+def encode(inst: Instance, encoding: str, mode: CostMode) -> Problem:
+    return encode_htn(inst, mode) if encoding == "htn" else encode_classical(inst, mode)
+
+
+@dataclass(frozen=True)
+class _ChildResult:
+    engine_status: str
+    actions: tuple[GroundAction, ...] | None
+    engine_time_s: float | None
+    message: str
+
+
+def _solve_here(inst: Instance, spec: PlannerSpec, encoding: str, timeout: float) -> _ChildResult:
+    setup_environment(spec.engine)
+    problem = encode(inst, encoding, spec.costs)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # kind warnings: we checked the kind ourselves
+        with OneshotPlanner(name=spec.engine) as planner:
+            if not planner.supports(problem.kind):
+                return _ChildResult(
+                    "UNSUPPORTED_PROBLEM", None, None, f"{spec.engine} does not support this kind"
+                )
+            result = planner.solve(problem, timeout=timeout)
+    plan = result.plan
+    if plan is not None and hasattr(plan, "action_plan"):
+        plan = plan.action_plan  # a HierarchicalPlan: keep its primitive actions
+    actions = None
+    if plan is not None:
+        actions = tuple(
+            GroundAction(original_name(a.action.name), tuple(str(p) for p in a.actual_parameters))
+            for a in plan.actions
+        )
+    t = result.metrics.get("engine_internal_time") if result.metrics else None
+    log = " | ".join(str(m.message)[-300:] for m in (result.log_messages or [])[-2:])
+    return _ChildResult(result.status.name, actions, float(t) if t else None, log)
+
+
+def _child(conn: Connection, text: str, planner: str, encoding: str, timeout: float,
+           memory_mb: int | None) -> None:  # fmt: skip
+    os.setsid()  # lead a new process group, so the parent can kill our planner subprocesses
+    if memory_mb:
+        limit = memory_mb * 1024 * 1024
+        resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+    try:
+        out: Any = _solve_here(loads(text), get_planner(planner), encoding, timeout)
+    except MemoryError:
+        out = _ChildResult("MEMOUT", None, None, "out of memory")
+    except BaseException as e:  # anything an engine throws is a crash of that run
+        out = _ChildResult("INTERNAL_ERROR", None, None, f"{type(e).__name__}: {e}"[:2000])
+    conn.send(out)
+    conn.close()
+
+
+_STATUS = {
+    "SOLVED_OPTIMALLY": Status.OPTIMAL,
+    "SOLVED_SATISFICING": Status.SOLVED,
+    "UNSOLVABLE_PROVEN": Status.UNSOLVABLE,
+    "UNSOLVABLE_INCOMPLETELY": Status.UNSOLVABLE,
+    "TIMEOUT": Status.TIMEOUT,
+    "MEMOUT": Status.MEMOUT,
+    "INTERNAL_ERROR": Status.CRASH,
+    "UNSUPPORTED_PROBLEM": Status.UNSUPPORTED,
+    "INTERMEDIATE": Status.SOLVED,
+}
+
+
+def solve(
+    inst: Instance,
+    planner: str,
+    encoding: str = "classical",
+    timeout: float = 60.0,
+    memory_mb: int | None = None,
+) -> PlanResult:
+    """Solve ``inst`` with a registered planner and return the validated result."""
+    spec = get_planner(planner)
+    spec.check(encoding)
+    start = time.perf_counter()
+    ctx = mp.get_context("fork")
+    recv, send = ctx.Pipe(duplex=False)
+    proc = ctx.Process(
+        target=_child, args=(send, dumps(inst), planner, encoding, timeout, memory_mb)
+    )
+    proc.start()
+    send.close()
+    child: _ChildResult | None = None
+    if recv.poll(timeout + GRACE_S):
+        try:
+            child = recv.recv()
+        except EOFError:  # the child died before it could answer
+            child = None
+    _kill_group(proc)
+    wall = time.perf_counter() - start
+    if child is None:
+        timed_out = wall >= timeout + GRACE_S - 0.5
+        code = proc.exitcode
+        child = _ChildResult(
+            "TIMEOUT" if timed_out else "INTERNAL_ERROR",
+            None,
+            None,
+            "killed at the hard time limit" if timed_out else f"planner process died (exit {code})",
+        )
+    return _result(inst, spec, encoding, child, wall)
+
+
+def _kill_group(proc: mp.process.BaseProcess) -> None:
+    if proc.pid is not None:
+        with contextlib.suppress(ProcessLookupError, PermissionError):
+            os.killpg(proc.pid, signal.SIGKILL)
+    proc.join(5)
+
+
+def _result(inst: Instance, spec: PlannerSpec, encoding: str, child: _ChildResult,
+            wall: float) -> PlanResult:  # fmt: skip
+    status = _STATUS.get(child.engine_status, Status.CRASH)
+    if status is Status.OPTIMAL and not spec.optimal:
+        status = Status.SOLVED  # e.g. pyperplan-style "optimal" for plan length only
+    plan: tuple[str, ...] = ()
+    encoded: tuple[str, ...] = ()
+    cost = None
+    message = child.message
+    if child.actions is not None:
+        encoded = tuple(str(a) for a in child.actions)
+        ok, cost, reason = validate(inst, child.actions)
+        if ok:
+            plan = tuple(str(to_domain(a)) for a in child.actions)
+        else:
+            status, cost, message = Status.INVALID_PLAN, None, reason
+    elif status.has_plan:
+        status, message = Status.CRASH, "the engine reported success without a plan"
+    return PlanResult(
+        status=status,
+        planner=spec.name,
+        encoding=encoding,
+        plan=plan,
+        encoded_plan=encoded,
+        cost=cost,
+        wall_time_s=wall,
+        engine_time_s=child.engine_time_s,
+        engine_status=child.engine_status,
+        cost_blind=spec.cost_blind,
+        message=message,
+    )
+
+
+def validate(inst: Instance, actions: tuple[GroundAction, ...]) -> tuple[bool, float | None, str]:
+    """Replay ``actions`` on the real-cost classical encoding: (valid, cost, reason)."""
+    problem = encode_classical(inst, "real")
+    try:
+        plan = SequentialPlan(
+            [
+                ActionInstance(problem.action(a.name), [problem.object(o) for o in a.args])
+                for a in actions
+            ]
+        )
+    except Exception as e:  # a name the encoding does not have
+        return False, None, f"plan does not bind to the encoding: {e}"
+    result = SequentialPlanValidator().validate(problem, plan)
+    if result.status != ValidationResultStatus.VALID:
+        bad = result.inapplicable_action
+        return False, None, f"invalid plan ({result.reason}): {bad}"
+    (value,) = result.metric_evaluations.values()
+    return True, float(value), ""
