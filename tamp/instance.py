@@ -367,8 +367,8 @@ def _truth(x: Any) -> Truth:
 def _validate(inst: Instance) -> None:
     _validate_ids(inst)
     _validate_params(inst.params)
+    _validate_init(inst)  # before the matching check, which reads init.committed
     _validate_similarity(inst)
-    _validate_init(inst)
     if inst.truth is not None:
         _validate_truth(inst, inst.truth)
 
