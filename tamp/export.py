@@ -38,8 +38,28 @@ def pddl_texts(inst: Instance, costs: Literal["integer", "real"] = "integer") ->
     classical = PDDLWriter(encode_classical(inst, costs))
     htn = PDDLWriter(encode_htn(inst, costs))
     return {
-        "domain.pddl": classical.get_domain(),
+        "domain.pddl": _sorted_constants(classical.get_domain()),
         "problem.pddl": classical.get_problem(),
-        "domain.hddl": htn.get_domain(),
+        "domain.hddl": _sorted_constants(htn.get_domain()),
         "problem.hddl": htn.get_problem(),
     }
+
+
+def _sorted_constants(domain: str) -> str:
+    """Sort the names on each line of ``(:constants ...)``.
+
+    UP's PDDLWriter collects constants in a set, so their order changes with Python's
+    string hashing from one process to the next; sorted, the files are reproducible.
+    """
+    lines = domain.split("\n")
+    inside = False
+    for i, line in enumerate(lines):
+        if line.strip() == "(:constants":
+            inside = True
+        elif inside and line.strip() == ")":
+            inside = False
+        elif inside and " - " in line:
+            names, typ = line.strip().rsplit(" - ", 1)
+            indent = line[: len(line) - len(line.lstrip())]
+            lines[i] = f"{indent}{' '.join(sorted(names.split()))} - {typ}"
+    return "\n".join(lines)

@@ -1,0 +1,69 @@
+(define (domain shape_sorter-domain)
+ (:requirements :strips :typing :action-costs)
+ (:types robot pose shape klevel mlevel blob context step)
+ (:constants
+   catcher picker - robot
+   neutral oversphere overtable show - pose
+   m0 - mlevel
+ )
+ (:predicates 
+             (robot_at ?r - robot ?o - pose)
+             (move ?r - robot ?src - pose ?dst - pose)
+             (cavity_of ?o - pose ?s - shape)
+             (k_at ?k - klevel)
+             (k_next ?k - klevel ?k2 - klevel)
+             (pick_ok ?k - klevel)
+             (m_at ?m - mlevel)
+             (m_next ?m - mlevel ?m2 - mlevel)
+             (rot_ok ?m - mlevel)
+             (on_table ?d - blob)
+             (holding ?d - blob)
+             (inserted ?d - blob)
+             (hand_empty)
+             (committed ?d - blob ?s - shape)
+             (cleared ?d - blob ?s - shape)
+             (ctx ?c - context)
+             (step_from ?t - step ?c - context)
+             (step_to ?t - step ?c - context)
+             (step_blob ?t - step ?d - blob)
+             (step_shape ?t - step ?s - shape)
+             (can_insert ?t - step)
+             (can_ask ?t - step)
+ )
+ (:functions 
+             (observe_cost ?x - klevel)
+             (pick_cost ?x - klevel)
+             (show_cost ?x_0 - mlevel)
+             (ask_cost ?x_1 - step)
+             (insert_cost ?x_1 - step)
+             (total-cost)
+ )
+ (:action assume_pose
+  :parameters ( ?r - robot ?src - pose ?dst - pose)
+  :precondition (and (robot_at ?r ?src) (move ?r ?src ?dst))
+  :effect (and (not (robot_at ?r ?src)) (robot_at ?r ?dst) (increase (total-cost) 1000000)))
+ (:action observe_table
+  :parameters ( ?k - klevel ?k2 - klevel)
+  :precondition (and (robot_at picker neutral) (robot_at catcher neutral) (k_at ?k) (k_next ?k ?k2))
+  :effect (and (not (k_at ?k)) (k_at ?k2) (increase (total-cost) (observe_cost ?k))))
+ (:action pick
+  :parameters ( ?d - blob ?k - klevel)
+  :precondition (and (robot_at picker neutral) (robot_at catcher neutral) (k_at ?k) (pick_ok ?k) (on_table ?d) (hand_empty))
+  :effect (and (not (on_table ?d)) (holding ?d) (not (hand_empty)) (not (robot_at picker neutral)) (robot_at picker overtable) (increase (total-cost) (pick_cost ?k))))
+ (:action show_blob
+  :parameters ( ?d - blob ?m - mlevel ?m2 - mlevel)
+  :precondition (and (robot_at picker show) (robot_at catcher neutral) (holding ?d) (m_at ?m) (m_next ?m ?m2))
+  :effect (and (not (m_at ?m)) (m_at ?m2) (increase (total-cost) (show_cost ?m))))
+ (:action receive_feedback
+  :parameters ( ?d - blob ?s - shape ?t - step ?c - context ?c2 - context)
+  :precondition (and (robot_at picker show) (holding ?d) (ctx ?c) (can_ask ?t) (step_from ?t ?c) (step_to ?t ?c2) (step_blob ?t ?d) (step_shape ?t ?s))
+  :effect (and (not (ctx ?c)) (ctx ?c2) (committed ?d ?s) (cleared ?d ?s) (increase (total-cost) (ask_cost ?t))))
+ (:action insert
+  :parameters ( ?d - blob ?s - shape ?t - step ?c - context ?c2 - context ?m - mlevel ?o - pose)
+  :precondition (and (robot_at picker neutral) (robot_at catcher ?o) (cavity_of ?o ?s) (holding ?d) (m_at ?m) (rot_ok ?m) (cleared ?d ?s) (ctx ?c) (can_insert ?t) (step_from ?t ?c) (step_to ?t ?c2) (step_blob ?t ?d) (step_shape ?t ?s))
+  :effect (and (not (holding ?d)) (inserted ?d) (hand_empty) (not (robot_at picker neutral)) (robot_at picker oversphere) (not (m_at ?m)) (m_at m0) (not (ctx ?c)) (ctx ?c2) (increase (total-cost) (insert_cost ?t))))
+ (:action insert_committed
+  :parameters ( ?d - blob ?s - shape ?m - mlevel ?o - pose)
+  :precondition (and (robot_at picker neutral) (robot_at catcher ?o) (cavity_of ?o ?s) (holding ?d) (m_at ?m) (rot_ok ?m) (cleared ?d ?s) (committed ?d ?s))
+  :effect (and (not (holding ?d)) (inserted ?d) (hand_empty) (not (robot_at picker neutral)) (robot_at picker oversphere) (not (m_at ?m)) (m_at m0) (increase (total-cost) 1000000)))
+)
