@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test test-slow lint bench domains clean
+.PHONY: demo test test-slow lint bench domains models render view clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -31,6 +31,15 @@ lint: $(STAMP)
 
 domains: $(STAMP)
 	$(BIN)/python -m tamp.examples write domains/shape_sorter
+
+models: $(STAMP)
+	$(BIN)/python -m tamp.sim.models
+
+render: $(STAMP)
+	$(BIN)/tamp render -o build/scene.png
+
+view: $(STAMP)
+	$(BIN)/tamp view
 
 bench: $(STAMP)
 	$(BIN)/python bench/planners.py

@@ -96,6 +96,12 @@ def _parser() -> argparse.ArgumentParser:
         help="list the registered planners and their capabilities",
         description="The planner registry: encodings, costs, optimality, timeouts.",
     )
+
+    from tamp.sim.render import add_render_parser
+    from tamp.sim.view import add_view_parser
+
+    add_view_parser(sub)
+    add_render_parser(sub)
     return parser
 
 
@@ -195,10 +201,24 @@ def _planners(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _view(args: argparse.Namespace) -> int:
+    from tamp.sim.view import run_view
+
+    return run_view(args)
+
+
+def _render(args: argparse.Namespace) -> int:
+    from tamp.sim.render import run_render
+
+    return run_render(args)
+
+
 _COMMANDS = {
     "generate": _generate,
     "belief": _belief,
     "plan": _plan,
     "export": _export,
     "planners": _planners,
+    "view": _view,
+    "render": _render,
 }

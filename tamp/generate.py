@@ -20,9 +20,10 @@ from tamp.params import Params
 from tamp.shapes import SHAPES, Shape, shapes_of_colour
 from tamp.similarity import noisy_similarity_row
 
-# The part of the table in front of the camera that the picker reaches (ours):
+# The part of the table in front of the camera that the picker reaches with a
+# straight-down grasp (an IK grid over the Drake model, drake_models/README.md):
 # x, y ranges in the world frame (m), pieces resting on the table top at z = 0.72.
-TABLE_REGION = ((0.65, 1.15), (-0.30, 0.45))
+TABLE_REGION = ((0.55, 0.90), (-0.30, 0.55))
 TABLE_TOP_Z = 0.72
 MIN_SEPARATION = 0.08  # centre distance (m): pieces are 0.05 across, the gripper needs room
 DEFAULT_NOISE = 0.05

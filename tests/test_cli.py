@@ -138,7 +138,7 @@ def test_main_help_mentions_commands(capsys: pytest.CaptureFixture[str]) -> None
         assert name in out
 
 
-@pytest.mark.parametrize("command", ["generate", "belief", "plan", "export", "planners"])
+@pytest.mark.parametrize("command", sorted(_subparsers()))
 def test_subcommand_help(command: str, capsys: pytest.CaptureFixture[str]) -> None:
     sub = _subparsers()[command]
     with pytest.raises(SystemExit) as info:
@@ -151,10 +151,6 @@ def test_subcommand_help(command: str, capsys: pytest.CaptureFixture[str]) -> No
             assert opt in out, (command, opt)
         if not action.option_strings:
             assert (action.metavar or action.dest) in out
-
-
-def test_every_subcommand_is_tested() -> None:
-    assert set(_subparsers()) == {"generate", "belief", "plan", "export", "planners"}
 
 
 def test_planners_lists_the_registry(capsys: pytest.CaptureFixture[str]) -> None:

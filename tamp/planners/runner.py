@@ -14,7 +14,9 @@ import contextlib
 import multiprocessing as mp
 import os
 import resource
+import shutil
 import signal
+import tempfile
 import time
 import warnings
 from dataclasses import dataclass
@@ -96,6 +98,8 @@ def _solve_here(inst: Instance, spec: PlannerSpec, encoding: str, timeout: float
 def _child(conn: Connection, text: str, planner: str, encoding: str, timeout: float,
            memory_mb: int | None) -> None:  # fmt: skip
     os.setsid()  # lead a new process group, so the parent can kill our planner subprocesses
+    # Some engines leave files in the working directory (Fast Downward's output.sas).
+    os.chdir(tempfile.mkdtemp(prefix="tamp-plan-"))
     if memory_mb:
         limit = memory_mb * 1024 * 1024
         resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
@@ -107,6 +111,7 @@ def _child(conn: Connection, text: str, planner: str, encoding: str, timeout: fl
         out = _ChildResult("INTERNAL_ERROR", None, None, f"{type(e).__name__}: {e}"[:2000])
     conn.send(out)
     conn.close()
+    shutil.rmtree(os.getcwd(), ignore_errors=True)
 
 
 _STATUS = {

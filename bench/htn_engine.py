@@ -1,0 +1,96 @@
+"""Benchmark of the native HTN engine against the other optimal planners (issue 4).
+
+    python bench/htn_engine.py [--timeout S] [--sizes 1,2,4,6,8,10] [--seeds 5]
+
+For each size and seed one generated instance; each planner runs isolated, and we
+record the engine's own solve time (engine_internal_time) and the whole path from
+Instance to validated plan (encoding, solving, validation), with the validated cost.
+Medians over the seeds that solved; ratios to tamp-htn side by side.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+from pathlib import Path
+
+from tqdm import tqdm
+
+from tamp.generate import generate
+from tamp.planners.runner import solve
+
+PLANNERS = (
+    ("tamp-htn", "htn"),
+    ("aries-opt", "htn"),
+    ("fast-downward-opt", "classical"),
+    ("fast-downward", "classical"),
+)
+
+
+def _median(xs: list[float]) -> float | None:
+    return statistics.median(xs) if xs else None
+
+
+def _fmt(x: float | None, digits: int = 3) -> str:
+    return "-" if x is None else f"{x:.{digits}f}"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--timeout", type=float, default=60.0, help="seconds per run")
+    parser.add_argument("--sizes", default="1,2,4,6,8,10", help="comma-separated piece counts")
+    parser.add_argument("--seeds", type=int, default=5, help="instances per size")
+    parser.add_argument("-o", "--output", type=Path, default=Path("bench/results/htn-engine.md"))
+    args = parser.parse_args()
+    sizes = [int(s) for s in args.sizes.split(",")]
+    jobs = [(n, seed, p, e) for n in sizes for seed in range(args.seeds) for p, e in PLANNERS]
+    results: dict[tuple[int, str], list[tuple[float, float, float]]] = {}
+    costs: dict[tuple[int, int], dict[str, float]] = {}
+    start = time.perf_counter()
+    for n, seed, planner, encoding in tqdm(jobs, desc="htn engine benchmark"):
+        r = solve(generate(n, 100 + seed), planner, encoding, timeout=args.timeout)
+        results.setdefault((n, planner), [])
+        if r.status.has_plan and r.cost is not None:
+            engine = r.engine_time_s if r.engine_time_s is not None else r.wall_time_s
+            results[(n, planner)].append((engine, r.wall_time_s, r.cost))
+            costs.setdefault((n, seed), {})[planner] = r.cost
+    total = time.perf_counter() - start
+    lines = [
+        "# Native HTN engine benchmark",
+        "",
+        f"One run, {args.seeds} seeds per size, timeout {args.timeout:.0f} s, "
+        f"total {total / 60:.1f} min. Medians over solved runs; engine = the engine's own "
+        "solve time, total = Instance to validated plan. Ratio = other / tamp-htn (total).",
+        "Regenerate: `python bench/htn_engine.py`.",
+        "",
+        "| pieces | planner | solved | engine s | total s | cost | ratio |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for n in sizes:
+        base = _median([t for _, t, _ in results.get((n, "tamp-htn"), [])])
+        for planner, _ in PLANNERS:
+            rs = results.get((n, planner), [])
+            tot = _median([t for _, t, _ in rs])
+            ratio = "-" if base is None or tot is None else f"{tot / base:.1f}x"
+            lines.append(
+                f"| {n} | {planner} | {len(rs)}/{args.seeds} | {_fmt(_median([e for e, _, _ in rs]))}"
+                f" | {_fmt(tot)} | {_fmt(_median([c for _, _, c in rs]), 2)} | {ratio} |"
+            )
+    disagreements = [
+        (key, c)
+        for key, c in costs.items()
+        if "tamp-htn" in c
+        and any(
+            abs(c[p] - c["tamp-htn"]) > 1e-3 for p in ("aries-opt", "fast-downward-opt") if p in c
+        )
+    ]
+    lines += ["", f"Optimal-cost disagreements with tamp-htn: {len(disagreements)}"]
+    lines += [f"- {key}: {c}" for key, c in disagreements]
+    args.output.parent.mkdir(parents=True, exist_ok=True)
+    args.output.write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,300 @@
+"""Scenarios: what the Drake station is built from, as a frozen dataclass loaded from YAML.
+
+A scenario file names the simulation step, the pieces on the table (or an instance JSON
+whose ``truth`` places them), the camera and the Meshcat viewer::
+
+    time_step: 0.001
+    pieces:
+      - {shape: star5, x: 0.80, y: -0.20, yaw_deg: 12.0}
+      - {shape: cross, x: 0.95, y: 0.10, name: d2}
+    camera: {width: 640, height: 480, fov: 1.0472}
+    visualise: true
+    meshcat: {host: localhost, port: 7000}
+
+``load_scenario`` validates everything before anything is built: an unknown key, a wrong
+type, an unknown shape, a piece off the table or overlapping another raises one
+``ScenarioError`` naming the key and the value.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import MISSING, asdict, dataclass, field, fields
+from pathlib import Path
+from typing import Any, get_type_hints
+
+import yaml
+from shapely.geometry import Polygon
+
+from tamp.errors import TampError
+from tamp.instance import Instance
+from tamp.shapes import SHAPE_IDS, get_shape
+from tamp.sim.models import MODELS_DIR, TABLE_TOP_Z, TABLE_X, TABLE_Y
+
+DEFAULT_SCENARIO = MODELS_DIR / "scenarios" / "default.yaml"
+_NAME_RE = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
+
+
+class ScenarioError(TampError):
+    """A scenario is malformed; the message names the source, the key and the value."""
+
+    def __init__(self, key: str, message: str, source: str | None = None) -> None:
+        self.key = key
+        self.detail = message
+        self.source = source
+        where = f"{source}: " if source else ""
+        super().__init__(f"{where}scenario key '{key}': {message}")
+
+
+@dataclass(frozen=True)
+class PiecePose:
+    """One piece resting on the table: its shape, centroid (x, y) in the world and yaw."""
+
+    shape: str
+    x: float
+    y: float
+    yaw_deg: float = 0.0
+    name: str | None = None
+    """Model name suffix (a blob id such as d3); defaults to the shape id."""
+
+    @property
+    def label(self) -> str:
+        return self.name or self.shape
+
+    def outline(self) -> Polygon:
+        """The piece's footprint on the table (world x, y), as a shapely polygon."""
+        c, s = math.cos(math.radians(self.yaw_deg)), math.sin(math.radians(self.yaw_deg))
+        pts = get_shape(self.shape).polygon()
+        return Polygon([(self.x + c * u - s * v, self.y + s * u + c * v) for u, v in pts])
+
+
+@dataclass(frozen=True)
+class CameraParams:
+    """The Kinect's colour/depth camera (scene-facts section 5); fov is horizontal."""
+
+    enabled: bool = True
+    width: int = 640
+    height: int = 480
+    fov: float = 1.0472
+    depth_min: float = 0.05
+    depth_max: float = 3.0
+
+
+@dataclass(frozen=True)
+class MeshcatConfig:
+    host: str = "localhost"
+    """Meshcat listens only here; '*' listens on every interface."""
+    port: int | None = None
+    """None: the first free port from 7000."""
+
+
+@dataclass(frozen=True)
+class Scenario:
+    time_step: float = 0.001
+    pieces: tuple[PiecePose, ...] = ()
+    camera: CameraParams = field(default_factory=CameraParams)
+    visualise: bool = True
+    meshcat: MeshcatConfig = field(default_factory=MeshcatConfig)
+
+    def __post_init__(self) -> None:
+        _validate(self, None)
+
+
+def load_scenario(path_or_text: str | Path) -> Scenario:
+    """A scenario from a YAML file (a Path, or a str naming an existing file) or YAML text."""
+    source: str | None = None
+    text = str(path_or_text)
+    base = Path.cwd()
+    looks_like_path = "\n" not in text and (
+        Path(text).is_file() or text.endswith((".yaml", ".yml"))
+    )
+    if isinstance(path_or_text, Path) or looks_like_path:
+        path = Path(path_or_text)
+        source = str(path)
+        try:
+            text = path.read_text()
+        except OSError as e:
+            raise ScenarioError("(file)", f"cannot read: {e.strerror}", source) from None
+        base = path.parent
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as e:
+        raise ScenarioError("(file)", f"not valid YAML: {e}", source) from None
+    if data is None:
+        data = {}
+    if not isinstance(data, dict):
+        raise ScenarioError("(top level)", f"expected a mapping, got {data!r}", source)
+    data = dict(data)
+    if "instance" in data:
+        if "pieces" in data:
+            raise ScenarioError("instance", "give either 'pieces' or 'instance', not both", source)
+        data["pieces"] = _pieces_from_instance_file(data.pop("instance"), base, source)
+    try:
+        scenario: Scenario = _build(Scenario, data, "", source)
+    except ScenarioError as e:
+        if e.source is None and source is not None:
+            raise ScenarioError(e.key, e.detail, source) from None
+        raise
+    return scenario
+
+
+def default_scenario() -> Scenario:
+    """All ten pieces in two rows in front of the camera (drake_models/scenarios/default.yaml)."""
+    return load_scenario(DEFAULT_SCENARIO)
+
+
+def scenario_from_path(path: Path | None) -> Scenario:
+    """The scenario of a YAML file, of an instance JSON (``*.json``: its truth), or the
+    default scenario when ``path`` is None."""
+    if path is None:
+        return default_scenario()
+    if path.suffix == ".json":
+        from tamp.instance import load
+
+        try:
+            return scenario_from_instance(load(path))
+        except ScenarioError as e:
+            raise ScenarioError(e.key, e.detail, str(path)) from None
+    return load_scenario(path)
+
+
+def scenario_from_instance(instance: Instance, **overrides: Any) -> Scenario:
+    """The pieces of an instance's ``truth`` (named by blob id) with default settings."""
+    if instance.truth is None:
+        raise ScenarioError("instance", f"instance {instance.name!r} has no 'truth' to place")
+    return Scenario(pieces=_pieces_from_instance(instance, None), **overrides)
+
+
+# ---------------------------------------------------------------------------------------------
+
+
+def _pieces_from_instance(instance: Instance, source: str | None) -> tuple[PiecePose, ...]:
+    assert instance.truth is not None
+    out = []
+    for k, t in enumerate(instance.truth.blobs):
+        if abs(t.position[2] - TABLE_TOP_Z) > 0.01:
+            raise ScenarioError(
+                f"instance.truth.blobs[{k}].position",
+                f"z = {t.position[2]} is not on the table top (z = {TABLE_TOP_Z})",
+                source,
+            )
+        out.append(PiecePose(t.shape, t.position[0], t.position[1], t.rotation_deg, t.blob))
+    return tuple(out)
+
+
+def _pieces_from_instance_file(value: Any, base: Path, source: str | None) -> Any:
+    from tamp.instance import load
+
+    if not isinstance(value, str):
+        raise ScenarioError(
+            "instance", f"expected a path to an instance JSON, got {value!r}", source
+        )
+    path = Path(value) if Path(value).is_absolute() else base / value
+    try:
+        instance = load(path)
+    except TampError as e:
+        raise ScenarioError("instance", str(e), source) from None
+    if instance.truth is None:
+        raise ScenarioError("instance", f"{value!r} has no 'truth' to place", source)
+    return [asdict(p) for p in _pieces_from_instance(instance, source)]
+
+
+def _build(cls: type, data: Any, key: str, source: str | None) -> Any:
+    """Construct dataclass ``cls`` from plain YAML data, checking keys and types."""
+    if not isinstance(data, dict):
+        raise ScenarioError(key or "(top level)", f"expected a mapping, got {data!r}", source)
+    hints = get_type_hints(cls)
+    names = [f.name for f in fields(cls)]
+    unknown = [k for k in data if k not in names]
+    if unknown:
+        where = f"{key}.{unknown[0]}" if key else str(unknown[0])
+        known = [*names, "instance"] if cls is Scenario else names
+        raise ScenarioError(where, f"unknown key (known: {', '.join(known)})", source)
+    required = [
+        f.name for f in fields(cls) if f.default is MISSING and f.default_factory is MISSING
+    ]
+    missing = [n for n in required if n not in data]
+    if missing:
+        raise ScenarioError(f"{key}.{missing[0]}" if key else missing[0], "is required", source)
+    kwargs = {k: _value(hints[k], v, f"{key}.{k}" if key else k, source) for k, v in data.items()}
+    return cls(**kwargs)
+
+
+def _value(hint: Any, v: Any, key: str, source: str | None) -> Any:
+    if hint == tuple[PiecePose, ...]:
+        if not isinstance(v, list):
+            raise ScenarioError(key, f"expected a list of pieces, got {v!r}", source)
+        return tuple(_build(PiecePose, p, f"{key}[{i}]", source) for i, p in enumerate(v))
+    if hint in (CameraParams, MeshcatConfig):
+        return _build(hint, v, key, source)
+    if v is None and hint in (str | None, int | None):
+        return None
+    want = {str | None: str, int | None: int}.get(hint, hint)
+    if want is bool:
+        ok = isinstance(v, bool)
+    elif want in (int, str):
+        ok = isinstance(v, want) and not isinstance(v, bool)
+    else:  # float: any finite number, but not a bool
+        ok = isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
+    if not ok:
+        kind = {bool: "true or false", int: "an integer", str: "a string"}.get(want, "a number")
+        raise ScenarioError(key, f"expected {kind}, got {v!r}", source)
+    return float(v) if want is float else v
+
+
+def _validate(s: Scenario, source: str | None) -> None:
+    if not s.time_step > 0:
+        raise ScenarioError("time_step", f"must be positive, got {s.time_step!r}", source)
+    cam = s.camera
+    for k in ("width", "height"):
+        if getattr(cam, k) < 1:
+            raise ScenarioError(f"camera.{k}", f"must be >= 1, got {getattr(cam, k)}", source)
+    if not 0.0 < cam.fov < math.pi:
+        raise ScenarioError("camera.fov", f"must lie in (0, pi) rad, got {cam.fov}", source)
+    if not 0.0 < cam.depth_min < cam.depth_max:
+        raise ScenarioError(
+            "camera.depth_min", f"need 0 < depth_min < depth_max, got {cam.depth_min}", source
+        )
+    port = s.meshcat.port
+    if port is not None and not 1 <= port <= 65535:
+        raise ScenarioError("meshcat.port", f"must lie in 1..65535, got {port}", source)
+    seen: dict[str, int] = {}
+    labels: dict[str, int] = {}
+    for i, p in enumerate(s.pieces):
+        _validate_piece(p, f"pieces[{i}]", source)
+        if p.shape in seen:
+            raise ScenarioError(
+                f"pieces[{i}].shape",
+                f"{p.shape!r} already placed as pieces[{seen[p.shape]}] (one piece per shape)",
+                source,
+            )
+        if p.label in labels:
+            raise ScenarioError(f"pieces[{i}].name", f"duplicate name {p.label!r}", source)
+        seen[p.shape] = labels[p.label] = i
+    outlines = [p.outline() for p in s.pieces]
+    for i in range(len(outlines)):
+        for j in range(i):
+            if outlines[i].intersects(outlines[j]):
+                raise ScenarioError(
+                    f"pieces[{i}]", f"{s.pieces[i].label!r} overlaps pieces[{j}]", source
+                )
+
+
+def _validate_piece(p: PiecePose, key: str, source: str | None) -> None:
+    if p.shape not in SHAPE_IDS:
+        raise ScenarioError(
+            f"{key}.shape", f"unknown shape {p.shape!r} (known: {', '.join(SHAPE_IDS)})", source
+        )
+    if p.name is not None and not _NAME_RE.match(p.name):
+        raise ScenarioError(f"{key}.name", f"{p.name!r} is not a plain identifier", source)
+    minx, miny, maxx, maxy = p.outline().bounds
+    for axis, lo, hi, (a, b) in (("x", minx, maxx, TABLE_X), ("y", miny, maxy, TABLE_Y)):
+        if lo < a or hi > b:
+            value = getattr(p, axis)
+            raise ScenarioError(
+                f"{key}.{axis}",
+                f"{value} puts the {p.shape} off the table (its outline spans "
+                f"{lo:.3f}..{hi:.3f}; the table spans {a}..{b})",
+                source,
+            )

@@ -1,0 +1,213 @@
+"""The station: one MultibodyPlant + SceneGraph holding both arms, the table, the pieces and
+(optionally) the Kinect as an RgbdSensor rendered by VTK through EGL.
+
+``add_station`` puts the systems into a caller's DiagramBuilder (so controllers can be wired
+in before building); ``build_station`` builds a diagram of just the station. Pieces are free
+bodies resting 1 mm above the table at their scenario poses; the arms start in the neutral
+poses below, which keep the camera's view of the table clear.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from types import MappingProxyType
+from typing import Any
+
+import numpy as np
+from pydrake.geometry import (
+    ClippingRange,
+    ColorRenderCamera,
+    DepthRange,
+    DepthRenderCamera,
+    MakeRenderEngineVtk,
+    Meshcat,
+    MeshcatVisualizer,
+    MeshcatVisualizerParams,
+    RenderCameraCore,
+    RenderEngineVtkParams,
+    Role,
+    SceneGraph,
+)
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.parsing import LoadModelDirectives, ProcessModelDirectives
+from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, MultibodyPlant
+from pydrake.multibody.tree import ModelInstanceIndex
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.sensors import CameraInfo, RgbdSensor
+from pydrake.visualization import AddFrameTriadIllustration
+
+from tamp.shapes import PIECE_HEIGHT
+from tamp.sim.models import MODELS_DIR, TABLE_TOP_Z, make_parser
+from tamp.sim.scenario import CameraParams, PiecePose, Scenario
+
+SCENE_DIRECTIVES = MODELS_DIR / "scene.dmd.yaml"
+RENDERER = "tamp_vtk"
+PIECE_CLEARANCE = 0.001
+"""Pieces start this far above the table top, so the neutral scene has no contact at all."""
+
+NEUTRAL_PICKER = (0.0, -0.6, 0.0, 2.4, 0.0, 0.8, 0.0)
+"""Picker neutral pose: upper arm leaning back, forearm folded forward, the gripper above the
+front of its own base plate (TCP at about (0.34, 0.14, 1.37)): outside the camera's view."""
+NEUTRAL_CATCHER = (0.0, -0.6, 0.0, 2.4, 0.0, 0.8, 0.0)
+"""Catcher neutral pose: the mirror image of the picker's across the table."""
+GRIPPER_OPEN = (0.035, 0.035)
+"""Finger positions (distance of each pad from the centre line) in the neutral pose."""
+
+INSERTION_POINT_W = (1.05, 0.10, 1.20)
+"""Centre of the insertion region (ours): below the camera, between the arms. With the
+cavity's outward normal along INSERTION_NORMAL_W (towards the picker) both arms reach every
+cavity anywhere in the 0.10 m cube around it (checked by IK, drake_models/README.md)."""
+INSERTION_NORMAL_W = (-1.0, 0.0, 0.0)
+
+PICKER, PICKER_GRIPPER = "picker", "picker_gripper"
+CATCHER, CATCHER_SPHERE = "catcher", "catcher_sphere"
+TABLE = "table"
+CAMERA_FRAME = "camera_optical"
+"""Drake camera frame (z forward, x right, y down), a frame of the picker's base."""
+
+
+@dataclass(frozen=True)
+class StationParts:
+    """What ``add_station`` put into a builder."""
+
+    plant: MultibodyPlant
+    scene_graph: SceneGraph
+    picker: ModelInstanceIndex
+    picker_gripper: ModelInstanceIndex
+    catcher: ModelInstanceIndex
+    catcher_sphere: ModelInstanceIndex
+    table: ModelInstanceIndex
+    pieces: Mapping[str, ModelInstanceIndex]
+    """Piece label (blob id or shape id) -> model instance (named ``piece_<label>``)."""
+    camera: RgbdSensor | None
+
+
+@dataclass(frozen=True)
+class Station(StationParts):
+    """A built station diagram and its parts."""
+
+    diagram: Diagram
+
+
+def piece_pose(p: PiecePose) -> RigidTransform:
+    """X_WP: the pose of a piece's body frame (its centroid) resting on the table."""
+    z = TABLE_TOP_Z + PIECE_HEIGHT / 2 + PIECE_CLEARANCE
+    R_WP = RotationMatrix.MakeZRotation(math.radians(p.yaw_deg))
+    p_WP: Any = np.array([p.x, p.y, z])  # (pydrake's stubs mistype numpy vectors)
+    return RigidTransform(R_WP, p_WP)
+
+
+def add_station(
+    builder: DiagramBuilder,
+    scenario: Scenario,
+    meshcat: Meshcat | None = None,
+    weld_pieces: bool = False,
+) -> StationParts:
+    """Add the plant, scene graph, camera and (with ``meshcat``) visualisation to ``builder``.
+
+    ``weld_pieces`` welds the pieces at their poses instead of letting them float (the
+    viewer does this, so that its sliders move only the arms and fingers).
+    """
+    plant, scene_graph = AddMultibodyPlantSceneGraph(builder, scenario.time_step)
+    plant.set_name("plant")
+    parser = make_parser(plant)
+    ProcessModelDirectives(LoadModelDirectives(SCENE_DIRECTIVES), plant, parser)
+    pieces: dict[str, ModelInstanceIndex] = {}
+    for p in scenario.pieces:
+        (instance,) = parser.AddModels(MODELS_DIR / "pieces" / f"{p.shape}.sdf")
+        plant.RenameModelInstance(instance, f"piece_{p.label}")
+        body = plant.GetBodyByName(p.shape, instance)
+        if weld_pieces:
+            plant.WeldFrames(plant.world_frame(), body.body_frame(), piece_pose(p))
+        else:
+            plant.SetDefaultFloatingBaseBodyPose(body, piece_pose(p))
+        pieces[p.label] = instance
+    plant.Finalize()
+
+    get = plant.GetModelInstanceByName
+    picker, catcher = get(PICKER), get(CATCHER)
+    plant.SetDefaultPositions(picker, np.array(NEUTRAL_PICKER))
+    plant.SetDefaultPositions(catcher, np.array(NEUTRAL_CATCHER))
+    plant.SetDefaultPositions(get(PICKER_GRIPPER), np.array(GRIPPER_OPEN))
+
+    camera = None
+    if scenario.camera.enabled:
+        camera = _add_camera(builder, plant, scene_graph, scenario.camera)
+    if meshcat is not None and scenario.visualise:
+        camera_frame = plant.GetFrameByName(CAMERA_FRAME, picker)
+        AddFrameTriadIllustration(
+            scene_graph=scene_graph, frame=camera_frame, name="camera", length=0.12, radius=0.004
+        )
+        _add_meshcat(builder, scene_graph, meshcat)
+    return StationParts(
+        plant=plant,
+        scene_graph=scene_graph,
+        picker=picker,
+        picker_gripper=get(PICKER_GRIPPER),
+        catcher=catcher,
+        catcher_sphere=get(CATCHER_SPHERE),
+        table=get(TABLE),
+        pieces=MappingProxyType(pieces),
+        camera=camera,
+    )
+
+
+def build_station(
+    scenario: Scenario, meshcat: Meshcat | None = None, weld_pieces: bool = False
+) -> Station:
+    """A diagram of the station alone; the camera's images are exported as ``rgb_image``,
+    ``depth_image`` and ``label_image``."""
+    builder = DiagramBuilder()
+    parts = add_station(builder, scenario, meshcat, weld_pieces)
+    if parts.camera is not None:
+        builder.ExportOutput(parts.camera.color_image_output_port(), "rgb_image")
+        builder.ExportOutput(parts.camera.depth_image_32F_output_port(), "depth_image")
+        builder.ExportOutput(parts.camera.label_image_output_port(), "label_image")
+    builder.ExportOutput(parts.scene_graph.get_query_output_port(), "query_object")
+    diagram = builder.Build()
+    diagram.set_name("station")
+    return Station(**parts.__dict__, diagram=diagram)
+
+
+def camera_info(params: CameraParams) -> CameraInfo:
+    """Pinhole intrinsics from the horizontal field of view (square pixels)."""
+    focal = (params.width / 2) / math.tan(params.fov / 2)
+    cx, cy = (params.width - 1) / 2, (params.height - 1) / 2
+    return CameraInfo(params.width, params.height, focal, focal, cx, cy)
+
+
+def _add_camera(
+    builder: DiagramBuilder, plant: MultibodyPlant, scene_graph: SceneGraph, params: CameraParams
+) -> RgbdSensor:
+    if not scene_graph.HasRenderer(RENDERER):
+        scene_graph.AddRenderer(RENDERER, MakeRenderEngineVtk(RenderEngineVtkParams(backend="EGL")))
+    frame = plant.GetFrameByName(CAMERA_FRAME, plant.GetModelInstanceByName(PICKER))
+    core = RenderCameraCore(
+        RENDERER,
+        camera_info(params),
+        ClippingRange(params.depth_min * 0.5, params.depth_max * 1.5),
+        RigidTransform(),
+    )
+    sensor = RgbdSensor(
+        parent_id=plant.GetBodyFrameIdOrThrow(frame.body().index()),
+        X_PB=frame.GetFixedPoseInBodyFrame(),
+        color_camera=ColorRenderCamera(core, show_window=False),
+        depth_camera=DepthRenderCamera(core, DepthRange(params.depth_min, params.depth_max)),
+    )
+    builder.AddSystem(sensor)
+    sensor.set_name("camera")
+    builder.Connect(scene_graph.get_query_output_port(), sensor.query_object_input_port())
+    return sensor
+
+
+def _add_meshcat(builder: DiagramBuilder, scene_graph: SceneGraph, meshcat: Meshcat) -> None:
+    """Visual geometry, plus the collision geometry as a hidden layer ("collision")."""
+    MeshcatVisualizer.AddToBuilder(
+        builder, scene_graph, meshcat, MeshcatVisualizerParams(role=Role.kIllustration)
+    )
+    proximity = MeshcatVisualizerParams(
+        role=Role.kProximity, prefix="collision", visible_by_default=False
+    )
+    MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat, proximity)
