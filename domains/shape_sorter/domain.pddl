@@ -61,9 +61,9 @@
  (:action insert
   :parameters ( ?d - blob ?s - shape ?t - step ?c - context ?c2 - context ?m - mlevel ?o - pose)
   :precondition (and (robot_at picker neutral) (robot_at catcher ?o) (cavity_of ?o ?s) (holding ?d) (m_at ?m) (rot_ok ?m) (cleared ?d ?s) (ctx ?c) (can_insert ?t) (step_from ?t ?c) (step_to ?t ?c2) (step_blob ?t ?d) (step_shape ?t ?s))
-  :effect (and (not (holding ?d)) (inserted ?d) (hand_empty) (not (robot_at picker neutral)) (robot_at picker oversphere) (not (m_at ?m)) (m_at m0) (not (ctx ?c)) (ctx ?c2) (increase (total-cost) (insert_cost ?t))))
+  :effect (and (not (holding ?d)) (not (committed ?d ?s)) (not (cleared ?d ?s)) (inserted ?d) (hand_empty) (not (robot_at picker neutral)) (robot_at picker oversphere) (not (m_at ?m)) (m_at m0) (not (ctx ?c)) (ctx ?c2) (increase (total-cost) (insert_cost ?t))))
  (:action insert_committed
   :parameters ( ?d - blob ?s - shape ?m - mlevel ?o - pose)
   :precondition (and (robot_at picker neutral) (robot_at catcher ?o) (cavity_of ?o ?s) (holding ?d) (m_at ?m) (rot_ok ?m) (cleared ?d ?s) (committed ?d ?s))
-  :effect (and (not (holding ?d)) (inserted ?d) (hand_empty) (not (robot_at picker neutral)) (robot_at picker oversphere) (not (m_at ?m)) (m_at m0) (increase (total-cost) 1000000)))
+  :effect (and (not (holding ?d)) (not (committed ?d ?s)) (not (cleared ?d ?s)) (inserted ?d) (hand_empty) (not (robot_at picker neutral)) (robot_at picker oversphere) (not (m_at ?m)) (m_at m0) (increase (total-cost) 1000000)))
 )

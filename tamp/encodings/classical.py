@@ -319,8 +319,13 @@ def build_domain(problem: Problem, inst: Instance, mode: CostMode) -> dict[str, 
     if costs:
         action_costs[a] = costs["ask_cost"](t)
 
-    def insert_effects(a: InstantaneousAction, d: Parameter, m: Parameter) -> None:
+    def insert_effects(a: InstantaneousAction, d: Parameter, s: Parameter, m: Parameter) -> None:
         a.add_effect(holding(d), False)
+        # Forget what only mattered until d was in: states that differ only in whether
+        # the user was asked about an inserted blob are then one state (duplicate
+        # detection in every planner), and nothing later reads these facts.
+        a.add_effect(committed(d, s), False)
+        a.add_effect(cleared(d, s), False)
         a.add_effect(inserted(d), True)
         a.add_effect(hand_empty(), True)
         a.add_effect(robot_at(picker, neutral), False)
@@ -356,7 +361,7 @@ def build_domain(problem: Problem, inst: Instance, mode: CostMode) -> dict[str, 
         step_shape(t, s),
     ):
         a.add_precondition(pre)
-    insert_effects(a, d, m)
+    insert_effects(a, d, s, m)
     a.add_effect(ctx(c), False)
     a.add_effect(ctx(c2), True)
     if costs:
@@ -368,7 +373,7 @@ def build_domain(problem: Problem, inst: Instance, mode: CostMode) -> dict[str, 
     d, s, m, o = a.parameters
     insert_preconditions(a, d, s, m, o)
     a.add_precondition(committed(d, s))
-    insert_effects(a, d, m)
+    insert_effects(a, d, s, m)
     action_costs[a] = cost(levels.cost_insert(0.0))
 
     if mode != "none":

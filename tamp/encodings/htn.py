@@ -60,14 +60,14 @@ def encode_htn(inst: Instance, mode: CostMode = "real") -> HierarchicalProblem:
     m = Method("put_stay", r=robot, o=pose)
     m.set_task(put, m.parameter("r"), m.parameter("o"))
     m.add_precondition(f["robot_at"](m.parameter("r"), m.parameter("o")))
-    problem.add_method(m)
+    _add_ordered(problem, m)
     m = Method("put_move", r=robot, o=pose, src=pose)
     r, o, src = m.parameter("r"), m.parameter("o"), m.parameter("src")
     m.set_task(put, r, o)
     m.add_precondition(f["robot_at"](r, src))
     m.add_precondition(f["move"](r, src, o))
     m.add_subtask(act("assume_pose"), r, src, o)
-    problem.add_method(m)
+    _add_ordered(problem, m)
 
     # look_table: j observations, one method per j (no recursion). The start level is
     # known, so the levels are constants: fewer variables for the planner to bind.
@@ -78,7 +78,7 @@ def encode_htn(inst: Instance, mode: CostMode = "real") -> HierarchicalProblem:
         m.add_precondition(f["k_at"](k_objs[lv.k0]))
         for i in range(lv.k0, lv.k0 + j):
             m.add_subtask(act("observe_table"), k_objs[i], k_objs[i + 1])
-        problem.add_method(m)
+        _add_ordered(problem, m)
 
     # confident(d): the rotation is already certain, or show the piece j more times,
     # from level 0 (just picked) or from the level a mid-episode start holds.
@@ -86,7 +86,7 @@ def encode_htn(inst: Instance, mode: CostMode = "real") -> HierarchicalProblem:
     m.set_task(confident, m.parameter("d"))
     m.add_precondition(f["m_at"](m.parameter("m")))
     m.add_precondition(f["rot_ok"](m.parameter("m")))
-    problem.add_method(m)
+    _add_ordered(problem, m)
     m_objs = [problem.object(f"m{i}") for i in range(lv.m_max + 1)]
     for start in sorted({0, lv.m0}):
         for j in range(1, lv.m_max - start + 1):
@@ -98,7 +98,7 @@ def encode_htn(inst: Instance, mode: CostMode = "real") -> HierarchicalProblem:
             m.add_subtask(put, picker, show)
             for i in range(start, start + j):
                 m.add_subtask(act("show_blob"), d, m_objs[i], m_objs[i + 1])
-            problem.add_method(m)
+            _add_ordered(problem, m)
 
     # handle(d): the held blob d ends inserted.
     m = Method("handle_direct", d=blob, s=shape, t=step, c=context, c2=context, m=mlevel, o=pose)
@@ -111,7 +111,7 @@ def encode_htn(inst: Instance, mode: CostMode = "real") -> HierarchicalProblem:
     m.add_subtask(put, picker, neutral)
     m.add_subtask(put, catcher, o)
     m.add_subtask(act("insert"), d, s, t, c, c2, ml, o)
-    problem.add_method(m)
+    _add_ordered(problem, m)
 
     m = Method("handle_ask", d=blob, s=shape, t=step, c=context, c2=context, m=mlevel, o=pose)
     d, s, t, c, c2, ml, o = (m.parameter(n) for n in ("d", "s", "t", "c", "c2", "m", "o"))
@@ -125,7 +125,7 @@ def encode_htn(inst: Instance, mode: CostMode = "real") -> HierarchicalProblem:
     m.add_subtask(put, picker, neutral)
     m.add_subtask(put, catcher, o)
     m.add_subtask(act("insert_committed"), d, s, ml, o)
-    problem.add_method(m)
+    _add_ordered(problem, m)
 
     m = Method("handle_known", d=blob, s=shape, m=mlevel, o=pose)
     d, s, ml, o = (m.parameter(n) for n in ("d", "s", "m", "o"))
@@ -137,7 +137,7 @@ def encode_htn(inst: Instance, mode: CostMode = "real") -> HierarchicalProblem:
     m.add_subtask(put, picker, neutral)
     m.add_subtask(put, catcher, o)
     m.add_subtask(act("insert_committed"), d, s, ml, o)
-    problem.add_method(m)
+    _add_ordered(problem, m)
 
     # insert_one: the planner chooses which blob is next.
     m = Method("insert_one_pick", d=blob, k=klevel)
@@ -148,7 +148,7 @@ def encode_htn(inst: Instance, mode: CostMode = "real") -> HierarchicalProblem:
     m.add_subtask(put, catcher, neutral)
     m.add_subtask(act("pick"), d, k)
     m.add_subtask(handle, d)
-    problem.add_method(m)
+    _add_ordered(problem, m)
 
     # insert_all: one insert_one per blob still on the table.
     n = inst.n
@@ -159,7 +159,7 @@ def encode_htn(inst: Instance, mode: CostMode = "real") -> HierarchicalProblem:
         m.add_subtask(*sub)
     for _ in range(n):
         m.add_subtask(insert_one)
-    problem.add_method(m)
+    _add_ordered(problem, m)
     m = Method("insert_all_from_held", d=blob)
     d = m.parameter("d")
     m.set_task(insert_all)
@@ -169,7 +169,7 @@ def encode_htn(inst: Instance, mode: CostMode = "real") -> HierarchicalProblem:
         m.add_subtask(*sub)
     for _ in range(n - 1):
         m.add_subtask(insert_one)
-    problem.add_method(m)
+    _add_ordered(problem, m)
 
     problem.task_network.add_subtask(insert_all)
     return problem
@@ -190,3 +190,14 @@ def _step_preconditions(m: Method, f: dict[str, Any], d: Any, s: Any, t: Any, c:
     m.add_precondition(f["step_shape"](t, s))
     m.add_precondition(f["cavity_of"](o, s))
     m.add_precondition(f["rot_ok"](ml))
+
+
+def _add_ordered(problem: HierarchicalProblem, m: Method) -> None:
+    """Add a method whose subtasks run in the order they were added (total order).
+
+    UP leaves subtasks unordered unless told; a partial-order HTN is a much harder
+    problem (and outside our engine's kind).
+    """
+    if len(m.subtasks) > 1:
+        m.set_ordered(*m.subtasks)
+    problem.add_method(m)
