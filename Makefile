@@ -37,6 +37,7 @@ models: $(STAMP)
 
 render: $(STAMP)
 	$(BIN)/tamp render -o build/scene.png
+	$(BIN)/tamp render --camera overview -o build/scene-overview.png
 
 view: $(STAMP)
 	$(BIN)/tamp view

@@ -1,5 +1,6 @@
 """``tamp view`` serves Meshcat on localhost and stops on Ctrl-C; ``tamp render`` writes a PNG
-showing the table and the coloured pieces, with both arms out of the camera's view."""
+showing the table and the coloured pieces (with ``--pose neutral`` the arms are out of view;
+test_sim_render.py covers the default presentation pose, which shows both arms)."""
 
 from __future__ import annotations
 

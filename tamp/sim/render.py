@@ -1,7 +1,11 @@
-"""``tamp render``: the Kinect's colour image of a scenario's station, written as a PNG.
+"""``tamp render``: a camera's colour image of a scenario's station, written as a PNG.
 
-The camera renders with VTK through EGL (headless, no display needed). pydrake and OpenCV
-are imported only when the command runs.
+``--pose`` sets both arms (``tamp.sim.poses``): ``present`` (the default) shows the picker
+reaching towards the sphere the catcher holds in the insertion region, with every piece on
+the table still in view; ``neutral`` is the station's start pose (no arm in the Kinect's
+view). ``--camera`` picks the Kinect (default) or ``overview``, a virtual camera farther away
+that sees the whole scene. The cameras render with VTK through EGL (headless, no display
+needed). pydrake and OpenCV are imported only when the command runs.
 """
 
 from __future__ import annotations
@@ -19,8 +23,21 @@ import numpy.typing as npt
 from tamp.errors import TampError
 
 if TYPE_CHECKING:
-    from tamp.sim.scenario import Scenario
+    from pydrake.math import RigidTransform
+
+    from tamp.sim.scenario import CameraParams, Scenario
     from tamp.sim.station import Station
+
+POSES = ("neutral", "present")
+"""The names of ``tamp.sim.poses.ARM_POSES`` (kept here so the CLI needs no pydrake)."""
+CAMERAS = ("kinect", "overview")
+OVERVIEW_EYE_W = (0.9, -1.6, 2.0)
+OVERVIEW_TARGET_W = (1.0, 0.15, 0.9)
+"""The overview camera looks from OVERVIEW_EYE_W (in front of the table's -y side, above
+it) at OVERVIEW_TARGET_W (above the table's centre), world z up in the image."""
+OVERVIEW_SIZE = (960, 720)
+OVERVIEW_FOV = 1.0472
+"""Horizontal field of view of the overview camera, rad."""
 
 
 @dataclass(frozen=True)
@@ -33,11 +50,21 @@ class CameraImages:
     label: npt.NDArray[np.int16]
 
 
-def render_station(station: Station) -> CameraImages:
-    """Render the camera in the station's default state (arms neutral, pieces on the table)."""
+def render_station(
+    station: Station, arms: tuple[Sequence[float], Sequence[float]] | None = None
+) -> CameraImages:
+    """Render the station's camera with the pieces at their start poses and the arms at
+    ``arms`` (picker joints, catcher joints), or in their neutral poses when None."""
     if station.camera is None:
         raise TampError("the scenario's camera is disabled (camera.enabled: false)")
     context = station.diagram.CreateDefaultContext()
+    if arms is not None:
+        plant = station.plant
+        plant_context = plant.GetMyMutableContextFromRoot(context)
+        picker: Any = np.asarray(arms[0], dtype=float)
+        catcher: Any = np.asarray(arms[1], dtype=float)
+        plant.SetPositions(plant_context, station.picker, picker)
+        plant.SetPositions(plant_context, station.catcher, catcher)
 
     def image(name: str) -> npt.NDArray[Any]:
         value: Any = station.diagram.GetOutputPort(name).Eval(context)
@@ -47,11 +74,70 @@ def render_station(station: Station) -> CameraImages:
     return CameraImages(rgba[:, :, :3], depth[:, :, 0], label[:, :, 0])
 
 
-def render_scenario(scenario: Scenario) -> CameraImages:
-    from tamp.sim.station import build_station
+def look_at(
+    eye: Sequence[float], target: Sequence[float], up: Sequence[float] = (0.0, 0.0, 1.0)
+) -> RigidTransform:
+    """X_WB of a camera frame B (z forward, x right, y down) at ``eye`` looking at
+    ``target``, with ``up`` pointing up in the image."""
+    from pydrake.math import RigidTransform, RotationMatrix
 
-    scenario = replace(scenario, camera=replace(scenario.camera, enabled=True), visualise=False)
-    return render_station(build_station(scenario))
+    z = np.asarray(target, dtype=float) - np.asarray(eye, dtype=float)
+    z /= np.linalg.norm(z)
+    x = np.cross(z, np.asarray(up, dtype=float))
+    x /= np.linalg.norm(x)
+    y = np.cross(z, x)
+    R: Any = np.column_stack([x, y, z])
+    p: Any = np.asarray(eye, dtype=float)
+    return RigidTransform(RotationMatrix(R), p)
+
+
+def overview_params() -> CameraParams:
+    from tamp.sim.scenario import CameraParams
+
+    w, h = OVERVIEW_SIZE
+    return CameraParams(width=w, height=h, fov=OVERVIEW_FOV, depth_min=0.1, depth_max=6.0)
+
+
+def build_render_station(scenario: Scenario, camera: str = "kinect") -> Station:
+    """The station of ``scenario`` whose ``camera`` is the named one (``CAMERAS``), with its
+    images exported as in ``tamp.sim.station.build_station``."""
+    from pydrake.systems.framework import DiagramBuilder
+
+    from tamp.sim.station import Station, add_camera_sensor, add_station, build_station
+
+    if camera not in CAMERAS:
+        raise TampError(f"unknown camera {camera!r} (known: {', '.join(CAMERAS)})")
+    scenario = replace(scenario, visualise=False)
+    if camera == "kinect":
+        return build_station(replace(scenario, camera=replace(scenario.camera, enabled=True)))
+    builder = DiagramBuilder()
+    parts = add_station(builder, replace(scenario, camera=replace(scenario.camera, enabled=False)))
+    sensor = add_camera_sensor(
+        builder,
+        parts.scene_graph,
+        overview_params(),
+        parts.scene_graph.world_frame_id(),
+        look_at(OVERVIEW_EYE_W, OVERVIEW_TARGET_W),
+        "overview_camera",
+    )
+    builder.ExportOutput(sensor.color_image_output_port(), "rgb_image")
+    builder.ExportOutput(sensor.depth_image_32F_output_port(), "depth_image")
+    builder.ExportOutput(sensor.label_image_output_port(), "label_image")
+    builder.ExportOutput(parts.scene_graph.get_query_output_port(), "query_object")
+    diagram = builder.Build()
+    diagram.set_name("station")
+    return Station(**{**parts.__dict__, "camera": sensor}, diagram=diagram)
+
+
+def render_scenario(
+    scenario: Scenario, pose: str = "present", camera: str = "kinect"
+) -> CameraImages:
+    """The named camera's images of ``scenario`` with both arms in the named pose."""
+    from tamp.sim.poses import ARM_POSES
+
+    if pose not in ARM_POSES:
+        raise TampError(f"unknown pose {pose!r} (known: {', '.join(ARM_POSES)})")
+    return render_station(build_render_station(scenario, camera), ARM_POSES[pose])
 
 
 def write_png(rgb: npt.NDArray[np.uint8], path: Path) -> None:
@@ -67,10 +153,10 @@ def add_render_parser(
 ) -> argparse.ArgumentParser:
     p = subparsers.add_parser(
         "render",
-        help="render the camera's colour image of a scene to PNG",
+        help="render a camera's colour image of a scene to PNG",
         description="Build the station of a scenario (YAML, or an instance JSON whose truth "
-        "places the pieces; default: the ten-piece scenario) and write what the Kinect sees, "
-        "arms in their neutral poses, as a PNG.",
+        "places the pieces; default: the ten-piece scenario) and write what a camera sees "
+        "(default: the Kinect), both arms in a named pose (default: present), as a PNG.",
     )
     _add_arguments(p)
     return p
@@ -79,15 +165,30 @@ def add_render_parser(
 def _add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("scenario", nargs="?", type=Path, default=None, help="scenario YAML or JSON")
     p.add_argument("-o", "--output", type=Path, required=True, help="PNG file to write")
+    p.add_argument(
+        "--pose",
+        choices=POSES,
+        default="present",
+        help="arm configuration: present (default; the picker reaches towards the sphere "
+        "the catcher holds in the insertion region, every piece still in view) or neutral "
+        "(the start pose, no arm in the Kinect's view)",
+    )
+    p.add_argument(
+        "--camera",
+        choices=CAMERAS,
+        default="kinect",
+        help="kinect (default; the robot's camera above the table) or overview (a virtual "
+        f"camera at {OVERVIEW_EYE_W} that sees the whole scene)",
+    )
 
 
 def run_render(args: argparse.Namespace) -> int:
     from tamp.sim.scenario import scenario_from_path
 
-    images = render_scenario(scenario_from_path(args.scenario))
+    images = render_scenario(scenario_from_path(args.scenario), args.pose, args.camera)
     write_png(images.rgb, args.output)
     h, w = images.rgb.shape[:2]
-    print(f"wrote {args.output} ({w}x{h})")
+    print(f"wrote {args.output} ({w}x{h}, camera {args.camera}, pose {args.pose})")
     return 0
 
 

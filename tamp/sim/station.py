@@ -10,7 +10,7 @@ poses below, which keep the camera's view of the table clear.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
 from typing import Any
@@ -21,6 +21,7 @@ from pydrake.geometry import (
     ColorRenderCamera,
     DepthRange,
     DepthRenderCamera,
+    FrameId,
     MakeRenderEngineVtk,
     Meshcat,
     MeshcatVisualizer,
@@ -104,11 +105,14 @@ def add_station(
     scenario: Scenario,
     meshcat: Meshcat | None = None,
     weld_pieces: bool = False,
+    before_finalize: Callable[[MultibodyPlant], None] | None = None,
 ) -> StationParts:
     """Add the plant, scene graph, camera and (with ``meshcat``) visualisation to ``builder``.
 
     ``weld_pieces`` welds the pieces at their poses instead of letting them float (the
     viewer does this, so that its sliders move only the arms and fingers).
+    ``before_finalize`` is called with the plant just before it is finalised, e.g. to add
+    geometry of the caller's own (``tamp.sim.poses`` adds the camera's lines of sight).
     """
     plant, scene_graph = AddMultibodyPlantSceneGraph(builder, scenario.time_step)
     plant.set_name("plant")
@@ -124,6 +128,8 @@ def add_station(
         else:
             plant.SetDefaultFloatingBaseBodyPose(body, piece_pose(p))
         pieces[p.label] = instance
+    if before_finalize is not None:
+        before_finalize(plant)
     plant.Finalize()
 
     get = plant.GetModelInstanceByName
@@ -155,12 +161,15 @@ def add_station(
 
 
 def build_station(
-    scenario: Scenario, meshcat: Meshcat | None = None, weld_pieces: bool = False
+    scenario: Scenario,
+    meshcat: Meshcat | None = None,
+    weld_pieces: bool = False,
+    before_finalize: Callable[[MultibodyPlant], None] | None = None,
 ) -> Station:
     """A diagram of the station alone; the camera's images are exported as ``rgb_image``,
     ``depth_image`` and ``label_image``."""
     builder = DiagramBuilder()
-    parts = add_station(builder, scenario, meshcat, weld_pieces)
+    parts = add_station(builder, scenario, meshcat, weld_pieces, before_finalize)
     if parts.camera is not None:
         builder.ExportOutput(parts.camera.color_image_output_port(), "rgb_image")
         builder.ExportOutput(parts.camera.depth_image_32F_output_port(), "depth_image")
@@ -181,9 +190,31 @@ def camera_info(params: CameraParams) -> CameraInfo:
 def _add_camera(
     builder: DiagramBuilder, plant: MultibodyPlant, scene_graph: SceneGraph, params: CameraParams
 ) -> RgbdSensor:
+    frame = plant.GetFrameByName(CAMERA_FRAME, plant.GetModelInstanceByName(PICKER))
+    return add_camera_sensor(
+        builder,
+        scene_graph,
+        params,
+        plant.GetBodyFrameIdOrThrow(frame.body().index()),
+        frame.GetFixedPoseInBodyFrame(),
+        "camera",
+    )
+
+
+def add_camera_sensor(
+    builder: DiagramBuilder,
+    scene_graph: SceneGraph,
+    params: CameraParams,
+    parent_id: FrameId,
+    X_PB: RigidTransform,
+    name: str,
+) -> RgbdSensor:
+    """An RgbdSensor (colour, depth, label) rendered by our VTK renderer (added to
+    ``scene_graph`` if it has none yet), its frame B (z forward, x right, y down) at ``X_PB``
+    in the geometry frame ``parent_id`` (``scene_graph.world_frame_id()`` for a fixed camera).
+    """
     if not scene_graph.HasRenderer(RENDERER):
         scene_graph.AddRenderer(RENDERER, MakeRenderEngineVtk(RenderEngineVtkParams(backend="EGL")))
-    frame = plant.GetFrameByName(CAMERA_FRAME, plant.GetModelInstanceByName(PICKER))
     core = RenderCameraCore(
         RENDERER,
         camera_info(params),
@@ -191,13 +222,13 @@ def _add_camera(
         RigidTransform(),
     )
     sensor = RgbdSensor(
-        parent_id=plant.GetBodyFrameIdOrThrow(frame.body().index()),
-        X_PB=frame.GetFixedPoseInBodyFrame(),
+        parent_id=parent_id,
+        X_PB=X_PB,
         color_camera=ColorRenderCamera(core, show_window=False),
         depth_camera=DepthRenderCamera(core, DepthRange(params.depth_min, params.depth_max)),
     )
     builder.AddSystem(sensor)
-    sensor.set_name("camera")
+    sensor.set_name(name)
     builder.Connect(scene_graph.get_query_output_port(), sensor.query_object_input_port())
     return sensor
 
