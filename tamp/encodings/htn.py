@@ -5,15 +5,17 @@ The same types, fluents, objects and primitive actions as the classical encoding
 problem and is validated there. The hierarchy fixes what has one sensible order and
 leaves the real choices to the planner:
 
-    insert_all      park both arms, look at the table j times, then insert_one x n
-                    (or first handle the held blob, when a plan starts mid-episode)
-    insert_one      which blob next (any on the table): park, pick, handle
+    insert_all      (handle the held blob, when a plan starts mid-episode,) park both
+                    arms, look at the table j times, then insert_one_<colour> per blob,
+                    colour block after colour block
+    insert_one_c    which blob of colour c next: park, pick, handle
     handle(d)       insert directly, ask the user first, or insert an already known blob
     confident(d)    nothing (rotation already certain) or show the piece j more times
     put(r, o)       nothing (already there) or one assume_pose
 
 The HTN is non-recursive: observation counts are one method per count, and the
-number of insert_one subtasks is the number of blobs. Aries can prove optimality
+number of insert_one subtasks is the number of blobs; it is written for one
+instance (its start levels, blobs and colour blocks). Aries can prove optimality
 only for non-recursive HTNs, and our own engine's bound is tighter without loops.
 """
 
@@ -51,9 +53,8 @@ def encode_htn(inst: Instance, mode: CostMode = "real") -> HierarchicalProblem:
     look_table = Task("look_table")
     confident = Task("confident", d=blob)
     handle = Task("handle", d=blob)
-    insert_one = Task("insert_one")
     insert_all = Task("insert_all")
-    for t in (put, look_table, confident, handle, insert_one, insert_all):
+    for t in (put, look_table, confident, handle, insert_all):
         problem.add_task(t)
 
     # put(r, o): already there, or one move.
@@ -139,36 +140,42 @@ def encode_htn(inst: Instance, mode: CostMode = "real") -> HierarchicalProblem:
     m.add_subtask(act("insert_committed"), d, s, ml, o)
     _add_ordered(problem, m)
 
-    # insert_one: the planner chooses which blob is next.
-    m = Method("insert_one_pick", d=blob, k=klevel)
-    d, k = m.parameter("d"), m.parameter("k")
-    m.set_task(insert_one)
-    m.add_precondition(f["on_table"](d))
-    m.add_subtask(put, picker, neutral)
-    m.add_subtask(put, catcher, neutral)
-    m.add_subtask(act("pick"), d, k)
-    m.add_subtask(handle, d)
-    _add_ordered(problem, m)
+    # insert_one_<colour>: the planner chooses which blob of the colour is next.
+    # Colour blocks are independent (a piece's costs depend only on its own block's
+    # context, and every piece pays the same moves), so the blocks go in a fixed order
+    # and only the order within a block is left to the planner: the optimum is kept,
+    # and the search sees a sum of block sizes' subsets instead of all subsets.
+    blocks = inst.blocks()
+    insert_one = {}
+    for colour, rows, _ in blocks:
+        insert_one[colour] = Task(f"insert_one_{colour}")
+        problem.add_task(insert_one[colour])
+        for i in rows:
+            d = problem.object(inst.blobs[i].id)
+            m = Method(f"insert_{inst.blobs[i].id}", k=klevel)
+            k = m.parameter("k")
+            m.set_task(insert_one[colour])
+            m.add_precondition(f["on_table"](d))
+            m.add_precondition(f["pick_ok"](k))
+            m.add_subtask(put, picker, neutral)
+            m.add_subtask(put, catcher, neutral)
+            m.add_subtask(act("pick"), d, k)
+            m.add_subtask(handle, d)
+            _add_ordered(problem, m)
 
-    # insert_all: one insert_one per blob still on the table.
-    n = inst.n
-    m = Method("insert_all_from_empty_hand")
+    # insert_all: first the held blob (mid-episode), then one insert_one per blob on
+    # the table, block by block.
+    held = inst.init.holding
+    m = Method("insert_all_blocks")
     m.set_task(insert_all)
-    m.add_precondition(f["hand_empty"]())
+    if held is not None:
+        m.add_subtask(handle, problem.object(held))
     for sub in _start(put, look_table, picker, catcher, neutral):
         m.add_subtask(*sub)
-    for _ in range(n):
-        m.add_subtask(insert_one)
-    _add_ordered(problem, m)
-    m = Method("insert_all_from_held", d=blob)
-    d = m.parameter("d")
-    m.set_task(insert_all)
-    m.add_precondition(f["holding"](d))
-    m.add_subtask(handle, d)
-    for sub in _start(put, look_table, picker, catcher, neutral):
-        m.add_subtask(*sub)
-    for _ in range(n - 1):
-        m.add_subtask(insert_one)
+    for colour, rows, _ in blocks:
+        for i in rows:
+            if inst.blobs[i].id != held:
+                m.add_subtask(insert_one[colour])
     _add_ordered(problem, m)
 
     problem.task_network.add_subtask(insert_all)
