@@ -1,8 +1,24 @@
-"""``TampHTN``: the UP engine wrapping grounding and branch-and-bound search."""
+"""``TampHTN``: the UP engine wrapping grounding and branch-and-bound search.
+
+Results: a ``HierarchicalPlan`` (flat ``SequentialPlan`` plus the decomposition, keyed by
+the subtask identifiers, so ``aries-val`` can check it).  Status ``SOLVED_OPTIMALLY`` when
+the search finished with a metric, ``SOLVED_SATISFICING`` without a metric (the first plan
+is returned) or when the depth limit cut the search, ``TIMEOUT`` (with the best plan so far,
+if any) when ``timeout`` passed, ``UNSOLVABLE_PROVEN`` / ``UNSOLVABLE_INCOMPLETELY`` without
+a plan.  Metrics (strings): ``engine_internal_time``, ``grounding_time``, ``prepare_time``,
+ground and live action/method counts, ``nodes_expanded``, ``duplicates``, ``complete`` and
+``cost`` (exact, as a fraction when real).
+
+Claimed beyond the brief's minimum, because they are handled exactly: disjunctions and
+quantifiers (DNF over finite types), object fluents, network constraints (static in UP) and
+initial-network variables.  Numeric fluents are accepted as static data only; one changed by
+an effect (a constant assignment, which the kind does not flag) is refused when grounding.
+"""
 
 from __future__ import annotations
 
 import time
+import warnings
 from collections.abc import Callable, Iterator
 from fractions import Fraction
 from typing import IO, Any
@@ -23,7 +39,7 @@ from unified_planning.model.htn import HierarchicalProblem
 from unified_planning.plans import ActionInstance, HierarchicalPlan, SequentialPlan
 from unified_planning.plans.hierarchical_plan import Decomposition, MethodInstance
 
-from tamp.planners.htn_engine.grounding import GroundingTimeout, GroundProblem, ground
+from tamp.planners.htn_engine.grounding import GroundingTimeoutError, GroundProblem, ground
 from tamp.planners.htn_engine.search import BranchAndBound, Solution, Tables, prepare
 
 Status = PlanGenerationResultStatus
@@ -80,15 +96,22 @@ class TampHTN(Engine, OneshotPlannerMixin, AnytimePlannerMixin):
 
     :param depth_limit: maximal number of method applications on one search path; a search
         cut by it is reported as incomplete (no optimality claim).
+    :param context_bound: use the state-aware lower bound (:class:`~.search.ContextBound`)
+        when the task graph is acyclic and there is a metric; off, only the static bound.
     """
 
-    def __init__(self, depth_limit: int = 10_000, **kwargs: Any) -> None:
+    def __init__(
+        self, depth_limit: int = 10_000, context_bound: bool = True, **kwargs: Any
+    ) -> None:
         Engine.__init__(self)
         OneshotPlannerMixin.__init__(self)
         AnytimePlannerMixin.__init__(self)
         if depth_limit < 1:
             raise ValueError("depth_limit must be positive")
+        if kwargs:
+            raise ValueError(f"unknown tamp-htn parameters: {sorted(kwargs)}")
         self._depth_limit = depth_limit
+        self._context_bound = context_bound
 
     @property
     def name(self) -> str:
@@ -124,11 +147,10 @@ class TampHTN(Engine, OneshotPlannerMixin, AnytimePlannerMixin):
         timeout: float | None = None,
         output_stream: IO[str] | None = None,
     ) -> PlanGenerationResult:
-        result = None
-        for result in self._run(problem, timeout, output_stream):
-            pass
-        assert result is not None
-        return result
+        if heuristic is not None:
+            warnings.warn("tamp-htn ignores the heuristic argument", stacklevel=2)
+        # without ``anytime`` the run yields exactly one, final, result
+        return list(self._run(problem, timeout, output_stream))[-1]
 
     def _get_solutions(
         self,
@@ -156,7 +178,7 @@ class TampHTN(Engine, OneshotPlannerMixin, AnytimePlannerMixin):
         metrics: dict[str, str] = {}
         try:
             gp = ground(problem, deadline)
-        except GroundingTimeout:
+        except GroundingTimeoutError:
             metrics["engine_internal_time"] = f"{time.perf_counter() - start:.6f}"
             yield PlanGenerationResult(Status.TIMEOUT, None, self.name, metrics=metrics)
             return
@@ -172,15 +194,25 @@ class TampHTN(Engine, OneshotPlannerMixin, AnytimePlannerMixin):
             live_methods=str(tables.live_methods),
             facts=str(len(gp.fact_keys)),
         )
-        search = BranchAndBound(tables, self._depth_limit, deadline, first_only=not gp.has_metric)
-        best: tuple[Solution, HierarchicalPlan] | None = None
-        for sol in search.solutions():
-            best = (sol, _plan(problem, gp, sol.trace))
+        # without a metric any plan is as good as another: stop at the first
+        first_only = not gp.has_metric
+        search = BranchAndBound(
+            tables,
+            self._depth_limit,
+            deadline,
+            first_only=first_only,
+            context=self._context_bound and not tables.recursive and not first_only,
+        )
+        best: Solution | None = None
+        plan: HierarchicalPlan | None = None  # built for ``best`` only when it is reported
+        for best in search.solutions():
+            plan = None
             if output_stream is not None:
-                output_stream.write(f"tamp-htn: plan of cost {_cost(tables, sol)}\n")
+                output_stream.write(f"tamp-htn: plan of cost {_cost(gp, tables, best)}\n")
             if anytime:
-                info = dict(metrics, cost=_cost(tables, sol))
-                yield PlanGenerationResult(Status.INTERMEDIATE, best[1], self.name, metrics=info)
+                plan = _plan(problem, gp, best.trace)
+                info = dict(metrics, cost=_cost(gp, tables, best))
+                yield PlanGenerationResult(Status.INTERMEDIATE, plan, self.name, metrics=info)
         stats = search.stats
         metrics.update(
             engine_internal_time=f"{time.perf_counter() - start:.6f}",
@@ -189,14 +221,16 @@ class TampHTN(Engine, OneshotPlannerMixin, AnytimePlannerMixin):
             complete=str(stats.complete),
         )
         if best is not None:
-            metrics["cost"] = _cost(tables, best[0])
+            metrics["cost"] = _cost(gp, tables, best)
+            if plan is None:
+                plan = _plan(problem, gp, best.trace)
             if stats.timed_out:
                 status = Status.TIMEOUT
             elif gp.has_metric and stats.complete:
                 status = Status.SOLVED_OPTIMALLY
             else:
                 status = Status.SOLVED_SATISFICING
-            yield PlanGenerationResult(status, best[1], self.name, metrics=metrics)
+            yield PlanGenerationResult(status, plan, self.name, metrics=metrics)
         else:
             if stats.timed_out:
                 status = Status.TIMEOUT
@@ -207,8 +241,8 @@ class TampHTN(Engine, OneshotPlannerMixin, AnytimePlannerMixin):
             yield PlanGenerationResult(status, None, self.name, metrics=metrics)
 
 
-def _cost(tables: Tables, sol: Solution) -> str:
-    return str(Fraction(sol.cost, tables.scale))
+def _cost(gp: GroundProblem, tables: Tables, sol: Solution) -> str:
+    return str(Fraction(sol.cost, tables.scale)) if gp.has_metric else "0"
 
 
 def _plan(problem: HierarchicalProblem, gp: GroundProblem, trace: list[int]) -> HierarchicalPlan:

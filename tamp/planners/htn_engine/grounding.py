@@ -2,18 +2,21 @@
 
 Grounding is top-down: only the tasks reachable from the initial task network are
 instantiated, each method is bound with its task's arguments already fixed, and the
-remaining parameters are bound one at a time in an order chosen so that static
-preconditions (fluents no effect ever changes) prune as early as possible.  Positive static
-atoms are used as generators through a lazily built index (``road(?a, ?b)`` with ``?a`` bound
-yields only the successors of ``?a``), not as filters after a cross product.  The static
-preconditions of a method's primitive subtasks are lifted into the method, which is what
-binds parameters that occur only in subtasks.
+remaining parameters are bound one at a time in an order chosen so that static conditions
+(fluents no effect changes, evaluated on the initial state) prune as early as possible.
+Positive static atoms serve as generators through a lazily built index (``road(?a, ?b)``
+with ``?a`` bound yields only the successors of ``?a``), not as filters after a cross
+product.  The static preconditions of a method's primitive subtasks are lifted into the
+method, which is what binds parameters occurring only in subtasks.  Network constraints
+(static by construction in UP) are static conditions too, and the initial network's
+variables are the parameters of a virtual root method.
 
-UP expressions are compiled once per schema into closures over a binding list; the search
-never sees an FNode.  A dynamic fact is one bit of a Python int: a boolean fluent instance
-``f(o1, o2)`` or an object-fluent instance ``f(o1) = o2`` (assigning ``f(o1)`` clears the
-bits of its other values).  Preconditions become DNFs of ``(pos_mask, neg_mask)`` pairs, so
-disjunctions and quantifiers over finite types are handled exactly.
+UP expressions are compiled once per schema into closures over a binding list, so the
+search never sees an FNode.  A dynamic fact is one bit of a Python int: a boolean fluent
+instance ``f(o1, o2)`` or an object-fluent value ``f(o1) = o2`` (assigning ``f(o1)`` clears
+its other values).  Preconditions become DNFs of ``(pos_mask, neg_mask)`` pairs, so
+disjunctions and quantifiers over finite types are exact; costs (constants or static
+fluents of the action's parameters, int or real) are evaluated per ground action.
 """
 
 from __future__ import annotations
@@ -23,7 +26,8 @@ from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from fractions import Fraction
 from itertools import product
-from typing import Any, Union
+from operator import itemgetter
+from typing import Any
 
 from unified_planning.exceptions import UPUnsupportedProblemTypeError, UPUsageError
 from unified_planning.model import Action, Fluent, FNode, InstantaneousAction, Object, Parameter
@@ -34,10 +38,11 @@ from unified_planning.model.types import Type
 
 # A ground condition before DNF conversion: True/False, a literal (2*fact for a positive
 # literal, 2*fact + 1 for a negative one), or ("&" | "|", operands).
-Formula = Union[bool, int, tuple[str, tuple[Any, ...]]]
+Formula = bool | int | tuple[str, tuple[Any, ...]]
 Binding = list[Any]
 Eval = Callable[[Binding], Any]
 Cond = Callable[[Binding], Formula]
+ArgsEval = Callable[[Binding], tuple[Any, ...]]
 # Disjunctive normal form: the condition holds iff some (pos, neg) pair has all pos bits set
 # and no neg bit set.
 Dnf = tuple[tuple[int, int], ...]
@@ -45,11 +50,11 @@ Dnf = tuple[tuple[int, int], ...]
 MAX_DISJUNCTS = 4096
 
 
-class GroundingTimeout(Exception):
+class GroundingTimeoutError(Exception):
     """The deadline passed while grounding."""
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class GroundAction:
     action: InstantaneousAction
     args: tuple[int, ...]
@@ -59,7 +64,7 @@ class GroundAction:
     cost: int | Fraction
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class GroundMethod:
     method: Method | None  # None for the virtual root that stands for the initial network
     args: tuple[int, ...]
@@ -88,6 +93,9 @@ class GroundProblem:
     root: int
     has_metric: bool
     grounding_time: float
+    # masks of facts of which at most one holds in any state: the values of one
+    # object-fluent instance
+    groups: list[int] = field(default_factory=list)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -214,6 +222,8 @@ class _Schema:
     atoms: list[tuple[str, tuple[tuple[bool, int], ...]]]
     # equalities usable as generators: (slot, evaluator, slots the evaluator reads)
     eqs: list[tuple[int, Eval, frozenset[int]]]
+    # dynamic conjuncts that are plain literals: (positive, fluent, args, value or None)
+    lits: list[tuple[bool, str, ArgsEval, Eval | None]]
     plans: dict[frozenset[int], list[tuple[int, Callable[[Binding], Any], list[Eval]]]] = field(
         default_factory=dict
     )
@@ -221,7 +231,7 @@ class _Schema:
 
 @dataclass
 class _ActionSchema(_Schema):
-    effects: list[tuple[bool, str, list[Eval], Eval]] = field(default_factory=list)
+    effects: list[tuple[bool, str, ArgsEval, Eval]] = field(default_factory=list)
     cost: Eval | None = None
 
 
@@ -229,8 +239,8 @@ class _ActionSchema(_Schema):
 class _MethodSchema(_Schema):
     method: Method | None = None
     task_slots: list[int] = field(default_factory=list)
-    # (is_action, action or task, argument evaluators, identifier)
-    subtasks: list[tuple[bool, Any, list[Eval], str]] = field(default_factory=list)
+    # (is_action, action or task, arguments, identifier)
+    subtasks: list[tuple[bool, Any, ArgsEval, str]] = field(default_factory=list)
 
 
 class _Scope:
@@ -291,13 +301,14 @@ class Grounder:
         self.init = 0
         self._groups: dict[tuple[str, tuple[int, ...]], int] = {}
         self._atom_index: dict[tuple[str, tuple[int, ...], int], dict[tuple[int, ...], Any]] = {}
-        self._action_schemas: dict[Action, _ActionSchema] = {}
-        self._method_schemas: dict[Method, _MethodSchema] = {}
+        # keyed by name: UP's Action/Method hashes walk their whole definition
+        self._action_schemas: dict[str, _ActionSchema] = {}
+        self._method_schemas: dict[str, _MethodSchema] = {}
         self._methods_of: dict[str, list[Method]] = {}
         for m in problem.methods:
             self._methods_of.setdefault(m.achieved_task.task.name, []).append(m)
         self.actions: list[GroundAction] = []
-        self._action_ids: dict[tuple[Action, tuple[int, ...]], int | None] = {}
+        self._action_ids: dict[tuple[str, tuple[int, ...]], int | None] = {}
         self.methods: list[GroundMethod] = []
         self.tasks: list[GroundTask] = []
         self._task_ids: dict[tuple[str, tuple[int, ...]], int] = {}
@@ -516,15 +527,20 @@ class Grounder:
     ) -> dict[str, Any]:
         static: list[_Conj] = []
         dynamic: list[Cond] = []
+        lits: list[tuple[bool, str, ArgsEval, Eval | None]] = []
         atoms: list[tuple[str, tuple[tuple[bool, int], ...]]] = []
         eqs: list[tuple[int, Eval, frozenset[int]]] = []
         for c in _conjuncts(conditions):
             if self.is_dynamic(c):
-                dynamic.append(self.cond(c, scope))
+                lit = self._literal(c, scope)
+                if lit is not None:
+                    lits.append(lit)
+                else:
+                    dynamic.append(self.cond(c, scope))
                 continue
             deps = frozenset(scope.names[n] for n in _param_names(c, set()))
             ev = self.static_eval(c, scope)
-            static.append(_Conj(deps, lambda b, ev=ev: bool(ev(b))))
+            static.append(_Conj(deps, _truthy(ev)))
             if c.is_fluent_exp() and all(a.is_parameter_exp() or a.is_object_exp() for a in c.args):
                 spec = tuple(
                     (True, scope.names[a.parameter().name])
@@ -548,12 +564,13 @@ class Grounder:
             "domsets": [frozenset(self.domain(p.type)) for p in params],
             "static": static,
             "dynamic": dynamic,
+            "lits": lits,
             "atoms": atoms,
             "eqs": eqs,
         }
 
     def action_schema(self, action: Action) -> _ActionSchema:
-        sch = self._action_schemas.get(action)
+        sch = self._action_schemas.get(action.name)
         if sch is not None:
             return sch
         if not isinstance(action, InstantaneousAction):
@@ -566,9 +583,10 @@ class Grounder:
                 raise UPUnsupportedProblemTypeError(f"unsupported effect {e} in {action.name}")
             if self.is_dynamic(e.value):
                 raise UPUnsupportedProblemTypeError(f"effect value of {e} is not static")
-            name, getters = self._fluent_ref(e.fluent, scope)
+            name, _ = self._fluent_ref(e.fluent, scope)
             is_bool = e.fluent.type.is_bool_type()
-            sch.effects.append((is_bool, name, getters, self.static_eval(e.value, scope)))
+            args = self.args_eval(e.fluent.args, scope)
+            sch.effects.append((is_bool, name, args, self.static_eval(e.value, scope)))
         if isinstance(self._metric, MinimizeActionCosts):
             cost = self._metric.get_action_cost(action)
             if cost is None:
@@ -579,18 +597,18 @@ class Grounder:
         elif self._metric is not None:
             sch.cost = lambda b: 1
         sch.n_slots = scope.counter[0]
-        self._action_schemas[action] = sch
+        self._action_schemas[action.name] = sch
         return sch
 
     def method_schema(self, method: Method) -> _MethodSchema:
-        sch = self._method_schemas.get(method)
+        sch = self._method_schemas.get(method.name)
         if sch is None:
             params = list(method.parameters)
             task = method.achieved_task
             sch = self._network_schema(params, list(method.preconditions), method)
             sch.method = method
             sch.task_slots = [params.index(p) for p in task.parameters]
-            self._method_schemas[method] = sch
+            self._method_schemas[method.name] = sch
         return sch
 
     def _network_schema(
@@ -623,8 +641,7 @@ class Grounder:
                 for c in _conjuncts(list(target.preconditions)):
                     if not self.is_dynamic(c):
                         conditions.append(c.substitute(sub))
-            getters = [self.static_eval(a, scope) for a in st.parameters]
-            subtasks.append((is_action, target, getters, ident))
+            subtasks.append((is_action, target, self.args_eval(st.parameters, scope), ident))
         sch = _MethodSchema(**self._schema_parts(params, conditions, scope))
         sch.subtasks = subtasks
         sch.n_slots = scope.counter[0]
@@ -648,11 +665,11 @@ class Grounder:
             for slot in todo:
                 dom = sch.domains[slot]
                 options: list[tuple[tuple[int, int, int], Callable[[Binding], Any]]] = [
-                    ((2, 0, len(dom)), lambda b, dom=dom: dom)
+                    ((2, 0, len(dom)), _const(dom))
                 ]
                 for eslot, ev, deps in sch.eqs:
                     if eslot == slot and deps <= done:
-                        options.append(((0, 0, 1), lambda b, ev=ev: (ev(b),)))
+                        options.append(((0, 0, 1), _single(ev)))
                 for name, spec in sch.atoms:
                     if (True, slot) not in spec:
                         continue
@@ -703,27 +720,35 @@ class Grounder:
         """All bindings of ``sch`` extending ``fixed`` that satisfy its static conditions."""
         b: Binding = [None] * sch.n_slots
         for slot, v in fixed.items():
+            if v not in sch.domsets[slot]:  # e.g. a subtask argument of a wider type
+                return
             b[slot] = v
         bound = frozenset(fixed)
         for c in sch.static:
             if c.deps <= bound and not c.check(b):
                 return
         plan = self._plan(sch, bound)
+        if not plan:
+            yield b
+            return
         domsets = sch.domsets
-        n = len(plan)
+        last = len(plan) - 1
 
         def rec(level: int) -> Iterator[Binding]:
-            if level == n:
-                yield b
-                return
             slot, gen, checks = plan[level]
             domset = domsets[slot]
             for v in gen(b):
                 if v not in domset:
                     continue
                 b[slot] = v
-                if all(c(b) for c in checks):
-                    yield from rec(level + 1)
+                for c in checks:
+                    if not c(b):
+                        break
+                else:
+                    if level == last:
+                        yield b
+                    else:
+                        yield from rec(level + 1)
             b[slot] = None
 
         yield from rec(0)
@@ -731,44 +756,106 @@ class Grounder:
     # -- grounding ---------------------------------------------------------------------------
 
     def _dnf(self, sch: _Schema, b: Binding) -> Dnf:
+        pos = neg = 0
+        index = self.fact_index
+        for positive, name, args, value in sch.lits:
+            key = (name, args(b)) if value is None else (name, args(b), value(b))
+            i = index.get(key)
+            if i is None:
+                i = self.fact(key)
+            if positive:
+                pos |= 1 << i
+            else:
+                neg |= 1 << i
+        if pos & neg:
+            return ()
         if not sch.dynamic:
-            return ((0, 0),)
-        return to_dnf(_and([c(b) for c in sch.dynamic]))
+            return ((pos, neg),)
+        rest = to_dnf(_and([c(b) for c in sch.dynamic]))
+        return _minimise([(p | pos, n | neg) for p, n in rest if not ((p | pos) & (n | neg))])
+
+    def _literal(self, c: FNode, scope: _Scope) -> tuple[bool, str, ArgsEval, Eval | None] | None:
+        """``(positive, fluent, args, value)`` when ``c`` is a plain (negated) literal."""
+        positive = True
+        if c.is_not():
+            positive, c = False, c.arg(0)
+        value: Eval | None = None
+        if c.is_equals():
+            lhs, rhs = c.args
+            if not self.is_dynamic(lhs):
+                lhs, rhs = rhs, lhs
+            if self.is_dynamic(rhs) or not (rhs.is_parameter_exp() or rhs.is_object_exp()):
+                return None
+            value = self.static_eval(rhs, scope)
+            c = lhs
+        if not c.is_fluent_exp() or not all(
+            a.is_parameter_exp() or a.is_object_exp() for a in c.args
+        ):
+            return None
+        return positive, c.fluent().name, self.args_eval(c.args, scope), value
+
+    def args_eval(self, nodes: list[FNode], scope: _Scope) -> ArgsEval:
+        """Compile a list of static arguments into one closure returning their tuple."""
+        if all(a.is_parameter_exp() for a in nodes):
+            idx = [scope.names[a.parameter().name] for a in nodes]
+            if not idx:
+                return lambda b: ()
+            if len(idx) == 1:
+                (i0,) = idx
+                return lambda b: (b[i0],)
+            return itemgetter(*idx)
+        getters = [self.static_eval(a, scope) for a in nodes]
+        return lambda b: tuple(g(b) for g in getters)
 
     def ground_action(self, action: Action, args: tuple[int, ...]) -> int | None:
-        key = (action, args)
-        if key in self._action_ids:
-            return self._action_ids[key]
-        sch = self.action_schema(action)
-        gid: int | None = None
-        for b in self.bindings(sch, dict(enumerate(args))):
-            pre = self._dnf(sch, b)
-            if not pre:
-                break
-            add = delete = 0
-            for is_bool, name, getters, value in sch.effects:
-                fargs = tuple(g(b) for g in getters)
-                v = value(b)
-                if is_bool:
-                    bit = 1 << self.fact((name, fargs))
-                    if v:
-                        add |= bit
-                    else:
-                        delete |= bit
-                else:
-                    bit = 1 << self.fact((name, fargs, v))
-                    add |= bit
-                    delete |= self.group(name, fargs) & ~bit
-            cost = 0 if sch.cost is None else sch.cost(b)
-            if not isinstance(cost, int | Fraction):
-                raise UPUnsupportedProblemTypeError(f"non-numeric cost for {action.name}")
-            if cost < 0:
-                raise UPUnsupportedProblemTypeError(f"negative cost for {action.name}{args}")
-            gid = len(self.actions)
-            self.actions.append(GroundAction(action, args, pre, add, delete & ~add, cost))
-            break
+        """Id of the ground action, or None if it can never be applied."""
+        key = (action.name, args)
+        gid = self._action_ids.get(key, -1)
+        if gid != -1:
+            return gid
+        gid = self._new_action(action, args)
         self._action_ids[key] = gid
         return gid
+
+    def _new_action(self, action: Action, args: tuple[int, ...]) -> int | None:
+        sch = self.action_schema(action)
+        # all parameters are given: check types and static conditions directly
+        for v, d in zip(args, sch.domsets, strict=True):
+            if v not in d:
+                return None
+        b: Binding = list(args)
+        b.extend([None] * (sch.n_slots - len(args)))
+        for c in sch.static:
+            if not c.check(b):
+                return None
+        pre = self._dnf(sch, b)
+        if not pre:
+            return None
+        add = delete = 0
+        assigned: dict[tuple[str, tuple[int, ...]], Any] = {}
+        for is_bool, name, args_of, value in sch.effects:
+            fargs = args_of(b)
+            v = value(b)
+            if is_bool:
+                bit = 1 << self.fact((name, fargs))
+                if v:
+                    add |= bit
+                else:
+                    delete |= bit
+            else:
+                if assigned.setdefault((name, fargs), v) != v:
+                    return None  # two values for one fluent: UP rejects the action
+                bit = 1 << self.fact((name, fargs, v))
+                add |= bit
+                delete |= self.group(name, fargs) & ~bit
+        cost = 0 if sch.cost is None else sch.cost(b)
+        if not isinstance(cost, int | Fraction):
+            raise UPUnsupportedProblemTypeError(f"non-numeric cost for {action.name}")
+        if cost < 0:
+            raise UPUnsupportedProblemTypeError(f"negative cost for {action.name}{args}")
+        # add after delete, as in PDDL and UP's simulator
+        self.actions.append(GroundAction(action, args, pre, add, delete & ~add, cost))
+        return len(self.actions) - 1
 
     def task_id(self, task: Task, args: tuple[int, ...]) -> int:
         key = (task.name, args)
@@ -781,13 +868,15 @@ class Grounder:
 
     def _expand(self, tid: int, sch: _MethodSchema, fixed: dict[int, int]) -> None:
         n_params = len(sch.params)
+        idents = tuple(s[3] for s in sch.subtasks)
+        task_methods = self.tasks[tid].methods
         for b in self.bindings(sch, fixed):
             pre = self._dnf(sch, b)
             if not pre:
                 continue
             subtasks: list[int] = []
-            for is_action, target, getters, _ in sch.subtasks:
-                args = tuple(g(b) for g in getters)
+            for is_action, target, args_of, _ in sch.subtasks:
+                args = args_of(b)
                 if is_action:
                     aid = self.ground_action(target, args)
                     if aid is None:
@@ -796,17 +885,11 @@ class Grounder:
                 else:
                     subtasks.append(self.task_id(target, args))
             else:
-                self.tasks[tid].methods.append(len(self.methods))
-                self.methods.append(
-                    GroundMethod(
-                        sch.method,
-                        tuple(b[:n_params]),
-                        tid,
-                        pre,
-                        tuple(subtasks),
-                        tuple(s[3] for s in sch.subtasks),
-                    )
+                task_methods.append(len(self.methods))
+                gm = GroundMethod(
+                    sch.method, tuple(b[:n_params]), tid, pre, tuple(subtasks), idents
                 )
+                self.methods.append(gm)
 
     def run(self) -> GroundProblem:
         start = time.perf_counter()
@@ -818,7 +901,7 @@ class Grounder:
         i = 1
         while i < len(self.tasks):  # tasks appended during expansion are expanded in turn
             if self.deadline is not None and time.perf_counter() > self.deadline:
-                raise GroundingTimeout
+                raise GroundingTimeoutError
             gt = self.tasks[i]
             assert gt.task is not None
             for m in self._methods_of.get(gt.task.name, []):
@@ -848,7 +931,20 @@ class Grounder:
             root=root,
             has_metric=self._metric is not None,
             grounding_time=time.perf_counter() - start,
+            groups=list(self._groups.values()),
         )
+
+
+def _const(value: Any) -> Eval:
+    return lambda b: value
+
+
+def _truthy(ev: Eval) -> Eval:
+    return lambda b: bool(ev(b))
+
+
+def _single(ev: Eval) -> Eval:
+    return lambda b: (ev(b),)
 
 
 def _static_operator(k: Op, subs: list[Eval], node: FNode) -> Eval:
@@ -891,6 +987,6 @@ def ground(problem: HierarchicalProblem, deadline: float | None = None) -> Groun
     """Ground ``problem``.
 
     :raises UPUnsupportedProblemTypeError: on a construct the planner cannot handle.
-    :raises GroundingTimeout: when ``time.perf_counter()`` passes ``deadline``.
+    :raises GroundingTimeoutError: when ``time.perf_counter()`` passes ``deadline``.
     """
     return Grounder(problem, deadline).run()
