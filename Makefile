@@ -12,9 +12,9 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/tamp generate --pieces 10 --seed 1 -o build/demo.json
-	$(BIN)/tamp belief build/demo.json
-	$(BIN)/tamp plan build/demo.json --planner fast-downward-opt
+	$(BIN)/tamp run --world abstract --pieces 10 --planner tamp-htn --encoding htn --seed 1 \
+		--log build/demo-episode.json
+	$(BIN)/tamp render -o build/scene.png
 
 test: $(STAMP)
 	$(BIN)/ruff check tamp tests bench

@@ -102,6 +102,13 @@ def _parser() -> argparse.ArgumentParser:
 
     add_view_parser(sub)
     add_render_parser(sub)
+
+    from tamp.bench.cli import add_compare_parser
+    from tamp.run_cli import add_evaluate_parser, add_run_parser
+
+    add_run_parser(sub)
+    add_evaluate_parser(sub)
+    add_compare_parser(sub)
     return parser
 
 
@@ -213,6 +220,24 @@ def _render(args: argparse.Namespace) -> int:
     return run_render(args)
 
 
+def _run(args: argparse.Namespace) -> int:
+    from tamp.run_cli import run_run
+
+    return run_run(args)
+
+
+def _evaluate(args: argparse.Namespace) -> int:
+    from tamp.run_cli import run_evaluate
+
+    return run_evaluate(args)
+
+
+def _compare(args: argparse.Namespace) -> int:
+    from tamp.bench.cli import run_compare
+
+    return run_compare(args)
+
+
 _COMMANDS = {
     "generate": _generate,
     "belief": _belief,
@@ -221,4 +246,7 @@ _COMMANDS = {
     "planners": _planners,
     "view": _view,
     "render": _render,
+    "run": _run,
+    "evaluate": _evaluate,
+    "compare": _compare,
 }

@@ -12,6 +12,8 @@ from collections.abc import Iterable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import maximum_bipartite_matching
 
 FloatArray = NDArray[np.float64]
 
@@ -56,6 +58,10 @@ def sinkhorn(B: ArrayLike, tol: float = 1e-12, max_rounds: int = 100_000) -> Flo
         return N
     if np.any(N.sum(axis=1) == 0.0) or np.any(N.sum(axis=0) == 0.0):
         raise ValueError("cannot scale a matrix with an all-zero row or column")
+    # Entries on no perfect matching tend to 0 only as O(1/rounds), so without this the
+    # loop would run all max_rounds (seconds) whenever such an entry exists (e.g. after
+    # a failed insertion zeroes a similarity). Zeroing them first gives the same limit.
+    N[~_on_some_perfect_matching(N > 0)] = 0.0
     for _ in range(max_rounds):
         N /= N.sum(axis=1, keepdims=True)
         N /= N.sum(axis=0, keepdims=True)
@@ -66,6 +72,46 @@ def sinkhorn(B: ArrayLike, tol: float = 1e-12, max_rounds: int = 100_000) -> Flo
         if error < tol:
             break
     return N
+
+
+def _on_some_perfect_matching(support: np.ndarray) -> np.ndarray:
+    """Mask of the entries of a 0/1 support matrix that some perfect matching uses.
+
+    An entry (i, j) is usable iff the support without row i and column j still has a
+    perfect matching (Sinkhorn's limit is zero exactly on the unusable entries).
+    """
+    n = support.shape[0]
+    usable = np.zeros_like(support, dtype=bool)
+    if _matching_size(support) < n:
+        return support.copy()  # no total support anywhere: leave it to the caller
+    for i, j in zip(*np.nonzero(support), strict=True):
+        if usable[i, j]:
+            continue
+        rest = np.delete(np.delete(support, i, axis=0), j, axis=1)
+        match = _perfect_matching(rest)
+        if match is not None:
+            usable[i, j] = True
+            # The matching found certifies its other entries too.
+            rows = [r for r in range(n) if r != i]
+            cols = [c for c in range(n) if c != j]
+            for r, c in enumerate(match):
+                usable[rows[r], cols[c]] = True
+    return usable
+
+
+def _perfect_matching(support: np.ndarray) -> list[int] | None:
+    """Column matched to each row, or None when there is no perfect matching."""
+    if support.size == 0:
+        return []
+    match = maximum_bipartite_matching(csr_matrix(support.astype(np.int8)), perm_type="column")
+    return None if (match < 0).any() else [int(c) for c in match]
+
+
+def _matching_size(support: np.ndarray) -> int:
+    if support.size == 0:
+        return 0
+    match = maximum_bipartite_matching(csr_matrix(support.astype(np.int8)), perm_type="column")
+    return int((match >= 0).sum())
 
 
 def _check_pairs(pairs: Iterable[tuple[int, int]], n: int) -> list[tuple[int, int]]:

@@ -96,10 +96,11 @@ def _solve_here(inst: Instance, spec: PlannerSpec, encoding: str, timeout: float
 
 
 def _child(conn: Connection, text: str, planner: str, encoding: str, timeout: float,
-           memory_mb: int | None) -> None:  # fmt: skip
+           memory_mb: int | None, workdir: str) -> None:  # fmt: skip
     os.setsid()  # lead a new process group, so the parent can kill our planner subprocesses
-    # Some engines leave files in the working directory (Fast Downward's output.sas).
-    os.chdir(tempfile.mkdtemp(prefix="tamp-plan-"))
+    # Some engines leave files in the working directory (Fast Downward's output.sas);
+    # the parent removes this directory once the whole group is gone.
+    os.chdir(workdir)
     if memory_mb:
         limit = memory_mb * 1024 * 1024
         resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
@@ -111,7 +112,6 @@ def _child(conn: Connection, text: str, planner: str, encoding: str, timeout: fl
         out = _ChildResult("INTERNAL_ERROR", None, None, f"{type(e).__name__}: {e}"[:2000])
     conn.send(out)
     conn.close()
-    shutil.rmtree(os.getcwd(), ignore_errors=True)
 
 
 _STATUS = {
@@ -140,8 +140,9 @@ def solve(
     start = time.perf_counter()
     ctx = mp.get_context("fork")
     recv, send = ctx.Pipe(duplex=False)
+    workdir = tempfile.mkdtemp(prefix="tamp-plan-")
     proc = ctx.Process(
-        target=_child, args=(send, dumps(inst), planner, encoding, timeout, memory_mb)
+        target=_child, args=(send, dumps(inst), planner, encoding, timeout, memory_mb, workdir)
     )
     proc.start()
     send.close()
@@ -152,6 +153,7 @@ def solve(
         except EOFError:  # the child died before it could answer
             child = None
     _kill_group(proc)
+    shutil.rmtree(workdir, ignore_errors=True)
     wall = time.perf_counter() - start
     if child is None:
         timed_out = wall >= timeout + GRACE_S - 0.5

@@ -1,0 +1,190 @@
+"""The thesis's chapter 6 experiments, run in the abstract world as one scripted evaluation.
+
+    .venv/bin/python bench/chapter6.py [--episodes 30] [--jobs 2] [--scheduler tcp://...]
+
+Writes bench/results/chapter6.md and chapter6.png (the raw episodes go to
+build/chapter6/episodes.jsonl). The thesis ran four experiments on the real robots
+(section 6.1) and reported qualitative notes on two (section 6.2); here each is a
+seeded Monte Carlo evaluation under the same contingencies (poorly held or missed
+pieces, a fallible user), so the notes become numbers.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from tamp.evaluate import (
+    EpisodeRecord,
+    EpisodeSpec,
+    GroupStats,
+    compare_guesses,
+    default_encoding,
+    evaluate,
+    guess_table,
+    stats_table,
+    summarise,
+    write_plots,
+)
+from tamp.params import FeedbackGuess, Params
+from tamp.worlds import FaultConfig
+
+ROOT = Path(__file__).resolve().parents[1]
+# The contingencies the thesis met (section 6.2): precarious grasps, misses, a fallible user.
+FAULTS = FaultConfig(wrong_answer_rate=0.05, grasp_failure_rate=0.05, poor_grasp_rate=0.1)
+# Optimal within a minute up to six pieces (fast-downward-opt: four); lama alone beyond.
+OPTIMAL = "tamp-htn"
+# A poor grasp as in the thesis's figure 6.1 (0.78 -> 0.45): our good-grasp similarity is
+# about 1, so the factor that lands near 0.45 is lower than the thesis's ratio.
+POOR = FaultConfig(
+    wrong_answer_rate=0.05, grasp_failure_rate=0.05, poor_grasp_rate=0.5,
+    poor_grasp_factor=(0.35, 0.55),
+)  # fmt: skip
+
+
+@dataclass(frozen=True)
+class Setting:
+    experiment: str
+    pieces: int
+    planners: tuple[str, ...]
+    colours: tuple[str, ...] | None = None
+    one_per_colour: bool = False
+    params: Params = field(default_factory=Params)
+    faults: FaultConfig = FAULTS
+    guesses: tuple[FeedbackGuess, ...] = ("ml",)
+
+
+def settings(lama: str, optimal: str | None) -> list[Setting]:
+    small = (lama, optimal) if optimal else (lama,)
+    both: tuple[FeedbackGuess, ...] = ("ml", "any")
+    return [
+        Setting("1. one piece", 1, small),
+        Setting("1. one piece, b_min = 0", 1, small, params=Params(b_min=0.0)),
+        Setting("1. one piece, b_min = 1", 1, small, params=Params(b_min=1.0)),
+        Setting("1. one piece, rho = 300", 1, small, params=Params(rho=300.0)),
+        Setting("1. one piece, poor grasps 50%", 1, small, faults=POOR),
+        Setting("2. one piece per colour", 4, small, one_per_colour=True),
+        Setting("3. three blue pieces", 3, small, colours=("blue",), guesses=both),
+        Setting("3. three red pieces", 3, small, colours=("red",), guesses=both),
+        Setting("4. blue and red, six pieces", 6, small, colours=("blue", "red"), guesses=both),
+        Setting("4. all ten pieces", 10, (lama,), guesses=both),
+    ]
+
+
+def specs_of(s: Setting, episodes: int, timeout_s: float) -> list[EpisodeSpec]:
+    return [
+        EpisodeSpec(
+            pieces=s.pieces,
+            seed=seed,
+            planner=planner,
+            encoding=default_encoding(planner),
+            faults=s.faults,
+            feedback_guess=guess,
+            params=s.params,
+            colours=s.colours,
+            one_per_colour=s.one_per_colour,
+            timeout_s=timeout_s,
+            experiment=s.experiment,
+        )
+        for planner in s.planners
+        for guess in s.guesses
+        for seed in range(episodes)
+    ]
+
+
+THESIS = {
+    "1.": "Thesis: the number of table observations before acting follows from delta and "
+    "eps_max, and rho only adds extra ones; b_min = 0 or 1 makes the system never or always "
+    "ask; a precarious grasp shows a low similarity, so even a lone piece is confirmed.",
+    "2.": "Thesis: much like several single-piece runs; colour alone identifies each blob.",
+    "3.": "Thesis (planned, not run): matrix scaling and the entropy should control the "
+    "tendency to ask for feedback.",
+    "4.": "Thesis (planned, not run): all the elements at once.",
+}
+
+
+def findings(stats: Sequence[GroupStats]) -> list[str]:
+    """One line per group on what the thesis looked at: observations, questions, replans."""
+    return [
+        f"- {g.experiment}, {g.planner}, guess {g.feedback_guess}: "
+        f"{g.mean_table_observations:.1f} table observations, "
+        f"{g.mean_questions:.2f} questions, {g.mean_replans:.2f} replans, "
+        f"success {100 * g.success_rate:.0f}%"
+        for g in stats
+    ]
+
+
+def render(records: Sequence[EpisodeRecord], wall: float, episodes: int) -> str:
+    parts = [
+        "# Chapter 6 experiments in the abstract world",
+        "",
+        f"`bench/chapter6.py --episodes {episodes}`: {len(records)} episodes, "
+        f"{wall:.0f} s wall time. Seeds 0..{episodes - 1} for every setting. Faults unless "
+        f"noted: {FAULTS.label}, poor grasps scale similarities by 0.5-0.8. Costs over "
+        "successful episodes, by the spec's formulas at execution time.",
+        "",
+    ]
+    for prefix, title in (("1.", "Test with a single piece"),
+                          ("2.", "Test with one piece per colour"),
+                          ("3.", "Several pieces of one colour"),
+                          ("4.", "Mixed colours, several pieces per colour")):  # fmt: skip
+        rows = [r for r in records if r.spec.experiment.startswith(prefix)]
+        if not rows:
+            continue
+        stats = summarise(rows)
+        parts += [f"## {prefix} {title}", "", THESIS[prefix], "", "Here:", ""]
+        parts += [*findings(stats), "", stats_table(stats, with_experiment=True), ""]
+        guesses = compare_guesses(rows)
+        if guesses:
+            parts += [
+                "feedback_guess ml versus any on the same seeds:",
+                "",
+                guess_table(guesses),
+                "",
+            ]
+    failed = [r for r in records if not r.summary.success]
+    parts += ["## Failures", ""]
+    if not failed:
+        parts.append("No episode failed.")
+    for r in failed[:20]:
+        parts.append(f"- {r.spec.experiment}, {r.spec.planner}, seed {r.spec.seed}, guess "
+                     f"{r.spec.feedback_guess}: {r.summary.failure}")  # fmt: skip
+    parts += ["", "![chapter 6](chapter6.png)", ""]
+    return "\n".join(parts)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0] if __doc__ else None)
+    ap.add_argument("--episodes", type=int, default=30, help="episodes per setting (default 30)")
+    ap.add_argument("--jobs", type=int, default=2, help="parallel local workers (default 2)")
+    ap.add_argument("--scheduler", default=None, help="tcp://HOST:PORT of a Dask scheduler")
+    ap.add_argument("--planner", default="fast-downward", help="satisficing planner")
+    ap.add_argument(
+        "--optimal", default=OPTIMAL, help="optimal planner for the small experiments ('' skips)"
+    )
+    ap.add_argument("--timeout", type=float, default=60.0, help="seconds per planning call")
+    ap.add_argument("--out", type=Path, default=ROOT / "bench" / "results", help="results dir")
+    args = ap.parse_args(argv)
+    cfgs = settings(args.planner, args.optimal or None)
+    specs = [spec for s in cfgs for spec in specs_of(s, args.episodes, args.timeout)]
+    start = time.perf_counter()
+    records = evaluate(specs, args.jobs, args.scheduler)
+    wall = time.perf_counter() - start
+    args.out.mkdir(parents=True, exist_ok=True)
+    raw = ROOT / "build" / "chapter6"
+    raw.mkdir(parents=True, exist_ok=True)
+    (raw / "episodes.jsonl").write_text("".join(json.dumps(r.to_json()) + "\n" for r in records))
+    for plot in write_plots(records, raw):
+        plot.replace(args.out / "chapter6.png")
+    report = args.out / "chapter6.md"
+    report.write_text(render(records, wall, args.episodes))
+    print(f"wrote {report} ({len(records)} episodes, {wall:.0f} s)")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,7 @@
+"""Benchmarks: declarative suites, isolated and resumable runs, cross-checked reports.
+
+``suite`` reads a YAML grid of generated instances, ``experiment`` runs every
+(planner, encoding, instance) once and appends each result to ``runs.jsonl``,
+``analysis`` scores and cross-checks them, ``report`` and ``plots`` write the report,
+``executors`` runs locally or on Dask, ``cli`` is ``tamp compare``.
+"""

@@ -1,0 +1,126 @@
+"""Where the runs execute: a local process pool, or a Dask distributed cluster.
+
+Both yield ``Done`` items in completion order, so the caller can record each run the
+moment it finishes and keep live counts. A task that fails to execute at all (a worker
+process killed under it, a lost Dask worker) comes back with ``error`` set instead of a
+value: it is not a planner outcome, so the caller does not record it and a resumed
+experiment runs it again.
+"""
+
+from __future__ import annotations
+
+import itertools
+import multiprocessing as mp
+from collections.abc import Callable, Iterable, Iterator
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from dataclasses import dataclass
+from typing import Any, Generic, TypeVar
+
+from tamp.errors import TampError
+
+T = TypeVar("T")
+R = TypeVar("R")
+
+
+@dataclass(frozen=True)
+class Done(Generic[T, R]):
+    item: T
+    value: R | None
+    error: str | None = None
+
+
+def map_unordered(
+    fn: Callable[[Any], R],
+    items: Iterable[T],
+    jobs: int,
+    scheduler: str | None = None,
+    arg: Callable[[T], Any] | None = None,
+) -> Iterator[Done[T, R]]:
+    """Apply ``fn`` (a picklable top-level function) to every item, yielding as they finish.
+
+    ``fn`` gets ``arg(item)`` (the item itself by default): what travels to the workers
+    can be lighter than what the caller keeps.
+
+    ``jobs``: how many run at once (1: in this process; more: a pool of spawned
+    processes; with a scheduler, the most tasks in flight, 0 for no cap).
+    ``scheduler``: a Dask scheduler address such as ``tcp://host:8786``.
+    """
+    todo = list(items)
+    to_arg: Callable[[T], Any] = arg or (lambda item: item)
+    if scheduler is not None:
+        yield from _dask(fn, todo, to_arg, jobs, scheduler)
+    elif jobs <= 1 or len(todo) <= 1:
+        yield from _inline(fn, todo, to_arg)
+    else:
+        yield from _local(fn, todo, to_arg, jobs)
+
+
+def _inline(fn: Callable[[Any], R], todo: list[T], arg: Callable[[T], Any]) -> Iterator[Done[T, R]]:
+    """One at a time in this process (``fn`` isolates each run in a child of its own)."""
+    for item in todo:
+        try:
+            yield Done(item, fn(arg(item)))
+        except Exception as e:
+            yield Done(item, None, f"{type(e).__name__}: {e}")
+
+
+def _local(
+    fn: Callable[[Any], R], todo: list[T], arg: Callable[[T], Any], jobs: int
+) -> Iterator[Done[T, R]]:
+    # Spawned, not forked: the workers themselves fork the isolated planner processes.
+    with ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context("spawn")) as pool:
+        pending: dict[Future[R], T] = {}
+        queue = iter(todo)
+        try:
+            for item in queue:
+                pending[pool.submit(fn, arg(item))] = item
+                if len(pending) >= jobs:
+                    break
+            while pending:
+                finished, _ = wait(pending, return_when=FIRST_COMPLETED)
+                for fut in finished:
+                    item = pending.pop(fut)
+                    yield _done(item, fut)
+                    nxt = next(queue, None)
+                    if nxt is not None:
+                        pending[pool.submit(fn, arg(nxt))] = nxt
+        finally:
+            for fut in pending:
+                fut.cancel()
+
+
+def _dask(
+    fn: Callable[[Any], R], todo: list[T], arg: Callable[[T], Any], jobs: int, scheduler: str
+) -> Iterator[Done[T, R]]:
+    from distributed import Client, as_completed
+
+    try:
+        client = Client(scheduler, timeout=30, set_as_default=False)
+    except OSError as e:
+        raise TampError(f"cannot reach the Dask scheduler at {scheduler}: {e}") from None
+    with client:
+        queue = iter(todo)
+        cap = len(todo) if jobs <= 0 else jobs
+        futures = {
+            client.submit(fn, arg(item), pure=False): item for item in itertools.islice(queue, cap)
+        }
+        ac = as_completed(list(futures), loop=client.loop)
+        try:
+            for fut in ac:
+                item = futures.pop(fut)
+                yield _done(item, fut)
+                nxt = next(queue, None)
+                if nxt is not None:
+                    new = client.submit(fn, arg(nxt), pure=False)
+                    futures[new] = nxt
+                    ac.add(new)
+        finally:
+            for fut in futures:
+                fut.cancel()
+
+
+def _done(item: T, fut: Any) -> Done[T, Any]:
+    try:
+        return Done(item, fut.result())
+    except Exception as e:  # the task could not execute; the run itself never raises
+        return Done(item, None, f"{type(e).__name__}: {e}")

@@ -1,0 +1,359 @@
+"""Run a suite: every (planner, encoding, instance) once, isolated, never losing a result.
+
+Each finished run is appended to ``OUTDIR/runs.jsonl`` at once (flushed and fsynced),
+so killing the experiment loses at most the runs in flight; ``resume`` skips the runs
+already there. A planner that cannot take an encoding is not run on it: the pair is
+listed in ``Plan.skipped`` (the report's capability table), not recorded as a failure.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import datetime as dt
+import json
+import os
+import socket
+import sys
+import time
+from collections.abc import Iterator, Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, TextIO
+
+from tqdm import tqdm
+
+from tamp.bench.executors import Done, map_unordered
+from tamp.bench.suite import DOMAIN, Point, Suite, SuiteError
+from tamp.bench.worker import Isolation, Task, execute, result_from_json
+from tamp.errors import TampError
+from tamp.instance import dumps, loads
+from tamp.planners.registry import Encoding, get_planner
+from tamp.planners.results import PlanResult, Status
+
+RUNS_FILE = "runs.jsonl"
+MANIFEST_FILE = "experiment.json"
+
+
+def algorithm_name(planner: str, encoding: str) -> str:
+    return f"{planner}:{encoding}"
+
+
+def run_id(planner: str, encoding: str, problem: str) -> str:
+    """Downward Lab's run id: algorithm, domain and problem joined by '-'."""
+    return f"{algorithm_name(planner, encoding)}-{DOMAIN}-{problem}"
+
+
+@dataclass(frozen=True)
+class Job:
+    """One run to do. Its ``task()`` (plain data) is what travels to the workers."""
+
+    run_id: str
+    planner: str
+    encoding: Encoding
+    point: Point
+    instance: str  # the instance as JSON text
+    timeout: float
+    memory_mb: int | None
+    isolation: Isolation = "auto"
+
+    def task(self) -> Task:
+        return Task(
+            instance=self.instance,
+            planner=self.planner,
+            encoding=self.encoding,
+            timeout=self.timeout,
+            memory_mb=self.memory_mb,
+            cost_blind=get_planner(self.planner).cost_blind,
+            isolation=self.isolation,
+        )
+
+
+@dataclass(frozen=True)
+class Plan:
+    """The runs of an experiment, and the (planner, encoding) pairs not run."""
+
+    jobs: tuple[Job, ...]
+    skipped: tuple[tuple[str, Encoding, str], ...]  # planner, encoding, why
+
+
+@dataclass(frozen=True)
+class Settings:
+    """Everything ``run_experiment`` needs; built and checked by the CLI."""
+
+    suite: Suite
+    planners: tuple[str, ...]
+    encodings: tuple[Encoding, ...]
+    timeout: float
+    memory_mb: int | None
+    outdir: Path
+    jobs: int = 1
+    resume: bool = False
+    scheduler: str | None = None
+    isolation: Isolation = "auto"
+    progress: bool = True
+
+    def manifest(self) -> dict[str, Any]:
+        return {
+            "suite": self.suite.source,
+            "name": self.suite.name,
+            "description": self.suite.description,
+            "planners": list(self.planners),
+            "encodings": list(self.encodings),
+            "timeout": self.timeout,
+            "memory_mb": self.memory_mb,
+        }
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """What an experiment left: all its records (old and new), in plan order."""
+
+    records: tuple[dict[str, Any], ...]
+    skipped: tuple[tuple[str, Encoding, str], ...]
+    ran: int  # runs done by this call
+    reused: int  # runs found in runs.jsonl and skipped
+    lost: tuple[str, ...]  # runs that could not execute (not recorded; resume reruns them)
+    wall_time_s: float
+
+
+# ----------------------------------------------------------------------------- planning
+
+
+def plan_runs(settings: Settings) -> Plan:
+    """Every supported (planner, encoding, instance), small instances first."""
+    skipped: list[tuple[str, Encoding, str]] = []
+    pairs: list[tuple[str, Encoding]] = []
+    for planner in settings.planners:
+        spec = get_planner(planner)
+        for encoding in settings.encodings:
+            if encoding in spec.encodings:
+                pairs.append((planner, encoding))
+            else:
+                takes = ", ".join(sorted(spec.encodings))
+                skipped.append((planner, encoding, f"takes only {takes}"))
+    if not pairs:
+        raise SuiteError(
+            settings.suite.source,
+            "encodings",
+            f"no chosen planner takes any of {', '.join(settings.encodings)}",
+        )
+    jobs: list[Job] = []
+    for point in settings.suite.points:
+        text = _instance_text(point, settings.suite.source)
+        for planner, encoding in pairs:
+            jobs.append(
+                Job(
+                    run_id=run_id(planner, encoding, point.problem),
+                    planner=planner,
+                    encoding=encoding,
+                    point=point,
+                    instance=text,
+                    timeout=settings.timeout,
+                    memory_mb=settings.memory_mb,
+                    isolation=settings.isolation,
+                )
+            )
+    return Plan(tuple(jobs), tuple(skipped))
+
+
+def _instance_text(point: Point, source: str) -> str:
+    try:
+        return dumps(loads(dumps(point.instance())))  # round trip: validated like a file
+    except TampError as e:
+        raise SuiteError(source, "grid", f"instance {point.problem}: {e}") from None
+
+
+# ----------------------------------------------------------------------------- one run
+
+
+def run_job(job: Job) -> dict[str, Any]:
+    """Do one run here and return its record. Never raises: a failure is a crash record."""
+    return record_of(job, execute(job.task()))
+
+
+def record_of(job: Job, out: Mapping[str, Any]) -> dict[str, Any]:
+    """The record of ``job`` from what ``worker.execute`` returned."""
+    return make_record(job, result_from_json(out["result"]), out["isolation"], out.get("host"))
+
+
+def make_record(
+    job: Job, result: PlanResult, isolation: str, host: str | None = None
+) -> dict[str, Any]:
+    return {
+        "run_id": job.run_id,
+        "algorithm": algorithm_name(job.planner, job.encoding),
+        "planner": job.planner,
+        "encoding": job.encoding,
+        "domain": DOMAIN,
+        "problem": job.point.problem,
+        **job.point.to_json(),
+        "timeout": job.timeout,
+        "memory_mb": job.memory_mb,
+        "status": result.status.value,
+        "cost": result.cost,
+        "plan_length": len(result.plan) if result.status.has_plan else None,
+        "wall_time_s": result.wall_time_s,
+        "engine_time_s": result.engine_time_s,
+        "engine_status": result.engine_status,
+        "cost_blind": result.cost_blind,
+        "message": result.message,
+        "plan": list(result.plan),
+        "isolation": isolation,
+        "host": host or socket.gethostname(),
+        "finished_at": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
+    }
+
+
+# ----------------------------------------------------------------------------- the log
+
+
+def read_runs(path: Path) -> list[dict[str, Any]]:
+    """The records of a runs file; a torn last line (a kill mid-write) is dropped."""
+    if not path.exists():
+        return []
+    out: list[dict[str, Any]] = []
+    seen: set[str] = set()
+    for line in path.read_text().splitlines():
+        try:
+            rec = json.loads(line)
+        except json.JSONDecodeError:
+            continue
+        if isinstance(rec, dict) and "run_id" in rec and rec["run_id"] not in seen:
+            seen.add(rec["run_id"])
+            out.append(rec)
+    return out
+
+
+def _repair_tail(path: Path) -> None:
+    """Cut a torn last line, so the next append starts on a line of its own."""
+    if not path.exists():
+        return
+    data = path.read_bytes()
+    if data and not data.endswith(b"\n"):
+        with path.open("r+b") as f:
+            f.truncate(data.rfind(b"\n") + 1)
+            f.flush()
+            os.fsync(f.fileno())
+
+
+class RunLog:
+    """Append-only JSON lines; every append is flushed and fsynced before it returns."""
+
+    def __init__(self, path: Path) -> None:
+        self.path = path
+        _repair_tail(path)
+        self._file: TextIO = path.open("a", encoding="utf-8")
+        _fsync_dir(path.parent)
+
+    def append(self, record: dict[str, Any]) -> None:
+        self._file.write(json.dumps(record, separators=(",", ":")) + "\n")
+        self._file.flush()
+        os.fsync(self._file.fileno())
+
+    def close(self) -> None:
+        self._file.close()
+
+    def __enter__(self) -> RunLog:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def _fsync_dir(path: Path) -> None:
+    with contextlib.suppress(OSError):
+        fd = os.open(path, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+
+
+# ----------------------------------------------------------------------------- experiment
+
+
+def prepare_outdir(settings: Settings) -> None:
+    """Create OUTDIR, prove it writable and check it against ``--resume``."""
+    out = settings.outdir
+    where = str(out)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        probe = out / ".write-test"
+        probe.write_text("ok")
+        probe.unlink()
+    except OSError as e:
+        raise SuiteError(where, "--output", f"output directory is not writable: {e}") from None
+    runs = out / RUNS_FILE
+    manifest = out / MANIFEST_FILE
+    has_runs = runs.exists() and runs.stat().st_size > 0
+    if has_runs and not settings.resume:
+        raise SuiteError(
+            where, "--output", f"{runs} holds results already: pass --resume or choose another -o"
+        )
+    if settings.resume and manifest.exists():
+        old = json.loads(manifest.read_text())
+        for key, flag in (("timeout", "--timeout"), ("memory_mb", "--memory")):
+            if old.get(key) != settings.manifest()[key]:
+                raise SuiteError(
+                    where,
+                    flag,
+                    f"--resume with {key} {settings.manifest()[key]} but the runs there used "
+                    f"{old.get(key)}",
+                )
+    manifest.write_text(json.dumps(settings.manifest(), indent=2) + "\n")
+
+
+def run_experiment(settings: Settings, plan: Plan | None = None) -> Outcome:
+    """Run what ``runs.jsonl`` lacks, appending each record as it finishes."""
+    start = time.perf_counter()
+    plan = plan or plan_runs(settings)
+    prepare_outdir(settings)
+    path = settings.outdir / RUNS_FILE
+    done = {r["run_id"]: r for r in read_runs(path)}
+    wanted = {j.run_id for j in plan.jobs}
+    todo = [j for j in plan.jobs if j.run_id not in done]
+    reused = len(wanted & done.keys())
+    lost: list[str] = []
+    counts = {"solved": 0, "failed": 0}
+    with RunLog(path) as log, _bar(settings, len(todo), reused) as bar:
+        for item in _execute(settings, todo):
+            if item.value is None:
+                lost.append(f"{item.item.run_id}: {item.error}")
+                counts["failed"] += 1
+            else:
+                log.append(item.value)
+                done[item.item.run_id] = item.value
+                solved = Status(item.value["status"]).has_plan
+                counts["solved" if solved else "failed"] += 1
+            bar.set_postfix(counts, refresh=False)
+            bar.update(1)
+    records = tuple(done[j.run_id] for j in plan.jobs if j.run_id in done)
+    return Outcome(
+        records=records,
+        skipped=plan.skipped,
+        ran=len(todo) - len(lost),
+        reused=reused,
+        lost=tuple(lost),
+        wall_time_s=time.perf_counter() - start,
+    )
+
+
+def _execute(settings: Settings, todo: Sequence[Job]) -> Iterator[Done[Job, dict[str, Any]]]:
+    """Each job's record as it finishes (``value`` None where it could not execute)."""
+    for done in map_unordered(execute, todo, settings.jobs, settings.scheduler, arg=Job.task):
+        value = None if done.value is None else record_of(done.item, done.value)
+        yield Done(done.item, value, done.error)
+
+
+def _bar(settings: Settings, total: int, reused: int) -> tqdm[Any]:
+    desc = f"compare {settings.suite.name}"
+    if reused:
+        desc += f" ({reused} done before)"
+    return tqdm(
+        total=total,
+        desc=desc,
+        unit="run",
+        disable=not settings.progress,
+        file=sys.stderr,
+        dynamic_ncols=True,
+    )

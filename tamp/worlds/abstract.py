@@ -1,0 +1,184 @@
+"""A world that samples the stochastic model of belief-domain.md section 5 from the truth.
+
+Cheap enough for Monte Carlo evaluation of thousands of episodes. Each kind of chance
+(table noise, show noise, grasps, the user) draws from its own stream of one seed,
+so two executives that act differently on the same seed still face the same table
+and the same user as far as possible.
+
+Choices of ours: a failed grasp leaves the piece where it was (the position belief
+stays valid) and the picker over the table; a poor grasp is a property of a grasp
+(drawn at pick, it lowers every show of that grasp, as in the thesis's figure 6.1); an
+insertion fails exactly when the shape is wrong, never for the rotation, because the
+spec's reaction to a failed insertion (S[d][s] = 0) presumes a wrong shape (the
+executive reports how often the rotation estimate was off by more than alpha instead).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from tamp.belief import wrap
+from tamp.encodings.actions import DomainAction
+from tamp.errors import TampError
+from tamp.generate import DEFAULT_NOISE
+from tamp.instance import Instance
+from tamp.shapes import get_shape
+from tamp.similarity import noisy_similarity_row
+from tamp.worlds.base import Outcome, TableObservation
+
+_DECIMALS = 6  # as tamp.generate rounds similarities
+
+
+@dataclass(frozen=True)
+class FaultConfig:
+    """The rates of the things that go wrong, and the perception noise.
+
+    perception_noise: std of the noise on each similarity (as ``tamp generate --noise``);
+    wrong_answer_rate: chance the user names a wrong shape of the blob's colour;
+    grasp_failure_rate: chance a pick misses; poor_grasp_rate: chance a pick holds the
+    piece precariously, which scales every show similarity of that grasp by a factor
+    drawn from ``poor_grasp_factor``.
+    """
+
+    perception_noise: float = DEFAULT_NOISE
+    wrong_answer_rate: float = 0.0
+    grasp_failure_rate: float = 0.0
+    poor_grasp_rate: float = 0.0
+    poor_grasp_factor: tuple[float, float] = (0.5, 0.8)
+
+    def __post_init__(self) -> None:
+        if self.perception_noise < 0:
+            raise TampError(f"perception noise must be >= 0, got {self.perception_noise}")
+        for name in ("wrong_answer_rate", "grasp_failure_rate", "poor_grasp_rate"):
+            value = getattr(self, name)
+            if not 0.0 <= value <= 1.0:
+                raise TampError(f"{name.replace('_', '-')} must lie in [0, 1], got {value}")
+        lo, hi = self.poor_grasp_factor
+        if not 0.0 < lo <= hi <= 1.0:
+            raise TampError(f"poor grasp factor must satisfy 0 < lo <= hi <= 1, got {lo}, {hi}")
+
+    @property
+    def label(self) -> str:
+        """A short name for reports, e.g. ``wrong 0.05, grasp 0, poor 0, noise 0.05``."""
+        poor = f"poor {self.poor_grasp_rate:g}"
+        if self.poor_grasp_factor != (0.5, 0.8):
+            poor += " (x{:g}-{:g})".format(*self.poor_grasp_factor)
+        return (
+            f"wrong {self.wrong_answer_rate:g}, grasp {self.grasp_failure_rate:g}, "
+            f"{poor}, noise {self.perception_noise:g}"
+        )
+
+
+class AbstractWorld:
+    """Samples observations and outcomes from a truth-bearing instance.
+
+    ``reset`` restarts the episode with fresh random streams from ``seed``, so an
+    episode is reproducible from (instance, seed, config).
+    """
+
+    def __init__(
+        self, instance: Instance, seed: int = 0, config: FaultConfig | None = None
+    ) -> None:
+        self.seed = seed
+        self.config = config or FaultConfig()
+        self.reset(instance)
+
+    def reset(self, instance: Instance) -> None:
+        if instance.truth is None:
+            raise TampError(f"instance {instance.name} has no truth: the world cannot simulate it")
+        self.instance = instance
+        self._truth = {t.blob: t for t in instance.truth.blobs}
+        self._colour = {b.id: b.colour for b in instance.blobs}
+        self._remaining = {s.id for s in instance.shapes}
+        self._on_table = {b.id for b in instance.blobs}
+        self._holding: str | None = None
+        self._grasp_factor = 1.0
+        streams = np.random.SeedSequence(self.seed).spawn(4)
+        self._rng_table, self._rng_show, self._rng_grasp, self._rng_user = (
+            np.random.default_rng(s) for s in streams
+        )
+
+    def observe_table(self) -> TableObservation:
+        sigma = self.instance.params.sigma_obs
+        out = []
+        for b in self.instance.blobs:  # fixed order: one draw of 3 per blob on the table
+            if b.id in self._on_table:
+                pos = np.asarray(self._truth[b.id].position) + sigma * self._rng_table.normal(
+                    size=3
+                )
+                out.append((b.id, (float(pos[0]), float(pos[1]), float(pos[2]))))
+        return TableObservation(tuple(out))
+
+    def execute(self, action: DomainAction) -> Outcome:
+        name, args = action.name, action.args
+        if name == "observe_table":
+            return Outcome(True, table=self.observe_table())
+        if name == "assume_pose":
+            return Outcome(True)
+        if name == "pick":
+            return self._pick(args[0])
+        if name == "show_blob":
+            return self._show(args[0])
+        if name == "receive_feedback":
+            return self._feedback(args[0])
+        if name == "insert":
+            return self._insert(args[0], args[1])
+        raise TampError(f"the abstract world cannot execute {action}")
+
+    def _pick(self, blob: str) -> Outcome:
+        if self._holding is not None or blob not in self._on_table:
+            return Outcome(False, message=f"cannot pick {blob}: not on the table or hand full")
+        cfg = self.config
+        missed, poor, factor = self._rng_grasp.random(3)  # always three draws per pick
+        if missed < cfg.grasp_failure_rate:
+            return Outcome(False, message="the grasp missed")
+        self._on_table.discard(blob)
+        self._holding = blob
+        lo, hi = cfg.poor_grasp_factor
+        self._grasp_factor = lo + (hi - lo) * factor if poor < cfg.poor_grasp_rate else 1.0
+        poor_note = f"poor grasp (similarity x{self._grasp_factor:.2f})"
+        return Outcome(True, message=poor_note if self._grasp_factor < 1.0 else "")
+
+    def _show(self, blob: str) -> Outcome:
+        if self._holding != blob:
+            return Outcome(False, message=f"cannot show {blob}: not held")
+        truth = self._truth[blob]
+        true_shape = get_shape(truth.shape)
+        nu = self.instance.params.nu_obs_deg
+        rotation = wrap(truth.rotation_deg + nu * self._rng_show.normal(), true_shape.period_deg)
+        candidates = [
+            get_shape(s.id)
+            for s in self.instance.shapes
+            if s.id in self._remaining and s.colour == self._colour[blob]
+        ]
+        row = noisy_similarity_row(
+            true_shape, candidates, self._rng_show, self.config.perception_noise
+        )
+        row = np.clip(row * self._grasp_factor, 1e-3, 1.0)
+        similarity = tuple(
+            (c.id, round(float(v), _DECIMALS)) for c, v in zip(candidates, row, strict=True)
+        )
+        return Outcome(True, rotation_deg=rotation, similarity=similarity)
+
+    def _feedback(self, blob: str) -> Outcome:
+        true = self._truth[blob].shape
+        wrong = sorted(
+            s.id
+            for s in self.instance.shapes
+            if s.id in self._remaining and s.colour == self._colour[blob] and s.id != true
+        )
+        lie, pick = self._rng_user.random(2)
+        if wrong and lie < self.config.wrong_answer_rate:
+            return Outcome(True, answer=wrong[int(pick * len(wrong))])
+        return Outcome(True, answer=true)
+
+    def _insert(self, blob: str, shape: str) -> Outcome:
+        if self._holding != blob:
+            return Outcome(False, message=f"cannot insert {blob}: not held")
+        if self._truth[blob].shape != shape:
+            return Outcome(False, message=f"{blob} does not fit the {shape} cavity")
+        self._holding = None
+        self._remaining.discard(shape)
+        return Outcome(True)
