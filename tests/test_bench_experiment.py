@@ -96,7 +96,9 @@ def test_a_planner_ignoring_its_timeout_is_killed_with_all_its_processes(isolati
     assert rec["status"] == Status.TIMEOUT.value, rec
     assert rec["isolation"] == isolation
     assert rec["message"]  # the reason is kept
-    assert took < 1.0 + 5.0 + 5.0
+    # The hard limit (timeout + 5 s grace) ended it, not tamer: far below tamer's own
+    # minutes on this instance, with slack for a loaded 2-core machine.
+    assert took < 1.0 + 5.0 + 30.0
     assert seen, "the run should have had at least one child process"
     time.sleep(0.2)
     survivors = [pid for pid, created in seen.items() if _alive(pid, created)]

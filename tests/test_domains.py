@@ -49,4 +49,7 @@ def test_hddl_files_parse_back_as_htn(name: str) -> None:
         str(DOMAIN_DIR / f"{name}-domain.hddl"), str(DOMAIN_DIR / f"{name}.hddl")
     )
     assert problem.kind.has_hierarchical()
-    assert {t.name for t in problem.tasks} >= {"insert_all", "insert_one", "handle", "put"}
+    names = {t.name for t in problem.tasks}
+    assert {"insert_all", "handle", "confident", "look_table", "put"} <= names
+    colours = {b.colour for b in example(name).blobs}
+    assert {f"insert_one_{c}" for c in colours} <= names

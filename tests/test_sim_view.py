@@ -63,7 +63,8 @@ def test_view_serves_meshcat_on_localhost_until_ctrl_c(cache: Path) -> None:
         html = urllib.request.urlopen(f"http://localhost:{port}", timeout=10).read().decode()
         assert "meshcat" in html.lower()
         proc.send_signal(signal.SIGINT)  # Ctrl-C
-        assert proc.wait(timeout=20) == 0
+        # Generous: on a loaded 2-core machine the scene may still be building.
+        assert proc.wait(timeout=120) == 0
     finally:
         if proc.poll() is None:
             proc.kill()

@@ -197,11 +197,11 @@ def run_compare(args: argparse.Namespace) -> int:
     outcome = run_experiment(settings)  # checks the instances and OUTDIR before any run
     rep = report.write_all(
         outcome.records,
-        settings.manifest(),
+        outcome.manifest,
         settings.outdir,
         outcome.skipped,
         pair,
-        outcome.wall_time_s,
+        outcome.wall_time_s if outcome.ran else None,
     )
     print(report.headline_text(rep))
     for planner, encoding, why in outcome.skipped:

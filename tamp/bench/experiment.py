@@ -101,6 +101,8 @@ class Settings:
             "encodings": list(self.encodings),
             "timeout": self.timeout,
             "memory_mb": self.memory_mb,
+            "jobs": self.jobs,
+            "scheduler": self.scheduler,
         }
 
 
@@ -113,7 +115,8 @@ class Outcome:
     ran: int  # runs done by this call
     reused: int  # runs found in runs.jsonl and skipped
     lost: tuple[str, ...]  # runs that could not execute (not recorded; resume reruns them)
-    wall_time_s: float
+    wall_time_s: float  # of this call
+    manifest: Mapping[str, Any]  # OUTDIR/experiment.json: settings, total wall time
 
 
 # ----------------------------------------------------------------------------- planning
@@ -272,8 +275,8 @@ def _fsync_dir(path: Path) -> None:
 # ----------------------------------------------------------------------------- experiment
 
 
-def prepare_outdir(settings: Settings) -> None:
-    """Create OUTDIR, prove it writable and check it against ``--resume``."""
+def prepare_outdir(settings: Settings) -> dict[str, Any]:
+    """Create OUTDIR, prove it writable, check it against ``--resume``; the manifest."""
     out = settings.outdir
     where = str(out)
     try:
@@ -290,8 +293,10 @@ def prepare_outdir(settings: Settings) -> None:
         raise SuiteError(
             where, "--output", f"{runs} holds results already: pass --resume or choose another -o"
         )
+    fresh = settings.manifest()
     if settings.resume and manifest.exists():
         old = json.loads(manifest.read_text())
+        fresh["wall_time_s"] = old.get("wall_time_s", 0.0)
         for key, flag in (("timeout", "--timeout"), ("memory_mb", "--memory")):
             if old.get(key) != settings.manifest()[key]:
                 raise SuiteError(
@@ -300,14 +305,19 @@ def prepare_outdir(settings: Settings) -> None:
                     f"--resume with {key} {settings.manifest()[key]} but the runs there used "
                     f"{old.get(key)}",
                 )
-    manifest.write_text(json.dumps(settings.manifest(), indent=2) + "\n")
+    _write_manifest(out, fresh)
+    return fresh
+
+
+def _write_manifest(out: Path, manifest: Mapping[str, Any]) -> None:
+    (out / MANIFEST_FILE).write_text(json.dumps(manifest, indent=2) + "\n")
 
 
 def run_experiment(settings: Settings, plan: Plan | None = None) -> Outcome:
     """Run what ``runs.jsonl`` lacks, appending each record as it finishes."""
     start = time.perf_counter()
     plan = plan or plan_runs(settings)
-    prepare_outdir(settings)
+    manifest = prepare_outdir(settings)
     path = settings.outdir / RUNS_FILE
     done = {r["run_id"]: r for r in read_runs(path)}
     wanted = {j.run_id for j in plan.jobs}
@@ -328,13 +338,18 @@ def run_experiment(settings: Settings, plan: Plan | None = None) -> Outcome:
             bar.set_postfix(counts, refresh=False)
             bar.update(1)
     records = tuple(done[j.run_id] for j in plan.jobs if j.run_id in done)
+    wall = time.perf_counter() - start
+    if todo:  # the experiment's wall time, summed over the calls that ran something
+        manifest["wall_time_s"] = round(manifest.get("wall_time_s", 0.0) + wall, 1)
+        _write_manifest(settings.outdir, manifest)
     return Outcome(
         records=records,
         skipped=plan.skipped,
         ran=len(todo) - len(lost),
         reused=reused,
         lost=tuple(lost),
-        wall_time_s=time.perf_counter() - start,
+        wall_time_s=wall,
+        manifest=manifest,
     )
 
 

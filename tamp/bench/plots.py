@@ -56,6 +56,7 @@ def cactus(runs: Sequence[Run], path: Path) -> Path:
                 range(1, len(times) + 1),
                 where="post",
                 label=algo,
+                color=f"C{i % 10}",
                 marker=_MARKERS[i % len(_MARKERS)],
                 markersize=3,
             )
@@ -79,10 +80,12 @@ def time_vs_pieces(runs: Sequence[Run], path: Path) -> Path:
         if not ok:
             continue
         shift = (i - (len(algos) - 1) / 2) * 0.06
-        ax.scatter([r.pieces + shift for r in ok], [r.time_s for r in ok], s=10, alpha=0.4)
+        colour = f"C{i % 10}"
+        xs, ys = [r.pieces + shift for r in ok], [r.time_s for r in ok]
+        ax.scatter(xs, ys, s=10, alpha=0.4, color=colour)
         sizes = sorted({r.pieces for r in ok})
         med = [statistics.median(r.time_s for r in ok if r.pieces == n) for n in sizes]
-        ax.plot(sizes, med, marker=_MARKERS[i % len(_MARKERS)], label=algo)
+        ax.plot(sizes, med, marker=_MARKERS[i % len(_MARKERS)], label=algo, color=colour)
     ax.set_yscale("log")
     ax.set_xlabel("pieces")
     ax.set_ylabel("wall time of solved runs (s)")

@@ -123,9 +123,12 @@ def build(
         ("encodings", ", ".join(manifest.get("encodings", []))),
         ("time limit", f"{manifest.get('timeout')} s per run"),
         ("memory limit", f"{manifest.get('memory_mb') or 'none'} MB per run"),
+        ("parallel runs", f"{manifest.get('jobs', '?')} ({manifest.get('scheduler') or 'local'})"),
         ("runs", f"{len(runs)} on {len(problems)} instances"),
         ("written", dt.datetime.now(dt.UTC).isoformat(timespec="seconds")),
     ]
+    if manifest.get("wall_time_s"):
+        settings.append(("wall time of the experiment", f"{manifest['wall_time_s']:.0f} s"))
     if wall_time_s is not None:
         settings.append(("wall time of this call", f"{wall_time_s:.0f} s"))
     found = disagreements(runs)

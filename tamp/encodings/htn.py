@@ -67,7 +67,7 @@ def encode_htn(inst: Instance, mode: CostMode = "real") -> HierarchicalProblem:
     m.set_task(put, r, o)
     m.add_precondition(f["robot_at"](r, src))
     m.add_precondition(f["move"](r, src, o))
-    m.add_subtask(act("assume_pose"), r, src, o)
+    _sub(m, act("assume_pose"), r, src, o)
     _add_ordered(problem, m)
 
     # look_table: j observations, one method per j (no recursion). The start level is
@@ -78,7 +78,7 @@ def encode_htn(inst: Instance, mode: CostMode = "real") -> HierarchicalProblem:
         m.set_task(look_table)
         m.add_precondition(f["k_at"](k_objs[lv.k0]))
         for i in range(lv.k0, lv.k0 + j):
-            m.add_subtask(act("observe_table"), k_objs[i], k_objs[i + 1])
+            _sub(m, act("observe_table"), k_objs[i], k_objs[i + 1])
         _add_ordered(problem, m)
 
     # confident(d): the rotation is already certain, or show the piece j more times,
@@ -95,10 +95,10 @@ def encode_htn(inst: Instance, mode: CostMode = "real") -> HierarchicalProblem:
             d = m.parameter("d")
             m.set_task(confident, d)
             m.add_precondition(f["m_at"](m_objs[start]))
-            m.add_subtask(put, catcher, neutral)
-            m.add_subtask(put, picker, show)
+            _sub(m, put, catcher, neutral)
+            _sub(m, put, picker, show)
             for i in range(start, start + j):
-                m.add_subtask(act("show_blob"), d, m_objs[i], m_objs[i + 1])
+                _sub(m, act("show_blob"), d, m_objs[i], m_objs[i + 1])
             _add_ordered(problem, m)
 
     # handle(d): the held blob d ends inserted.
@@ -108,10 +108,10 @@ def encode_htn(inst: Instance, mode: CostMode = "real") -> HierarchicalProblem:
     m.add_precondition(f["ctx"](c))
     m.add_precondition(f["can_insert"](t))
     _step_preconditions(m, f, d, s, t, c, c2, ml, o)
-    m.add_subtask(confident, d)
-    m.add_subtask(put, picker, neutral)
-    m.add_subtask(put, catcher, o)
-    m.add_subtask(act("insert"), d, s, t, c, c2, ml, o)
+    _sub(m, confident, d)
+    _sub(m, put, picker, neutral)
+    _sub(m, put, catcher, o)
+    _sub(m, act("insert"), d, s, t, c, c2, ml, o)
     _add_ordered(problem, m)
 
     m = Method("handle_ask", d=blob, s=shape, t=step, c=context, c2=context, m=mlevel, o=pose)
@@ -120,12 +120,12 @@ def encode_htn(inst: Instance, mode: CostMode = "real") -> HierarchicalProblem:
     m.add_precondition(f["ctx"](c))
     m.add_precondition(f["can_ask"](t))
     _step_preconditions(m, f, d, s, t, c, c2, ml, o)
-    m.add_subtask(confident, d)
-    m.add_subtask(put, picker, show)
-    m.add_subtask(act("receive_feedback"), d, s, t, c, c2)
-    m.add_subtask(put, picker, neutral)
-    m.add_subtask(put, catcher, o)
-    m.add_subtask(act("insert_committed"), d, s, ml, o)
+    _sub(m, confident, d)
+    _sub(m, put, picker, show)
+    _sub(m, act("receive_feedback"), d, s, t, c, c2)
+    _sub(m, put, picker, neutral)
+    _sub(m, put, catcher, o)
+    _sub(m, act("insert_committed"), d, s, ml, o)
     _add_ordered(problem, m)
 
     m = Method("handle_known", d=blob, s=shape, m=mlevel, o=pose)
@@ -134,10 +134,10 @@ def encode_htn(inst: Instance, mode: CostMode = "real") -> HierarchicalProblem:
     m.add_precondition(f["committed"](d, s))
     m.add_precondition(f["cavity_of"](o, s))
     m.add_precondition(f["rot_ok"](ml))
-    m.add_subtask(confident, d)
-    m.add_subtask(put, picker, neutral)
-    m.add_subtask(put, catcher, o)
-    m.add_subtask(act("insert_committed"), d, s, ml, o)
+    _sub(m, confident, d)
+    _sub(m, put, picker, neutral)
+    _sub(m, put, catcher, o)
+    _sub(m, act("insert_committed"), d, s, ml, o)
     _add_ordered(problem, m)
 
     # insert_one_<colour>: the planner chooses which blob of the colour is next.
@@ -157,10 +157,10 @@ def encode_htn(inst: Instance, mode: CostMode = "real") -> HierarchicalProblem:
             m.set_task(insert_one[colour])
             m.add_precondition(f["on_table"](d))
             m.add_precondition(f["pick_ok"](k))
-            m.add_subtask(put, picker, neutral)
-            m.add_subtask(put, catcher, neutral)
-            m.add_subtask(act("pick"), d, k)
-            m.add_subtask(handle, d)
+            _sub(m, put, picker, neutral)
+            _sub(m, put, catcher, neutral)
+            _sub(m, act("pick"), d, k)
+            _sub(m, handle, d)
             _add_ordered(problem, m)
 
     # insert_all: first the held blob (mid-episode), then one insert_one per blob on
@@ -169,16 +169,16 @@ def encode_htn(inst: Instance, mode: CostMode = "real") -> HierarchicalProblem:
     m = Method("insert_all_blocks")
     m.set_task(insert_all)
     if held is not None:
-        m.add_subtask(handle, problem.object(held))
+        _sub(m, handle, problem.object(held))
     for sub in _start(put, look_table, picker, catcher, neutral):
-        m.add_subtask(*sub)
+        _sub(m, *sub)
     for colour, rows, _ in blocks:
         for i in rows:
             if inst.blobs[i].id != held:
-                m.add_subtask(insert_one[colour])
+                _sub(m, insert_one[colour])
     _add_ordered(problem, m)
 
-    problem.task_network.add_subtask(insert_all)
+    problem.task_network.add_subtask(insert_all, ident="t1")
     return problem
 
 
@@ -208,3 +208,9 @@ def _add_ordered(problem: HierarchicalProblem, m: Method) -> None:
     if len(m.subtasks) > 1:
         m.set_ordered(*m.subtasks)
     problem.add_method(m)
+
+
+def _sub(m: Method, task: Any, *args: Any) -> None:
+    """Add a subtask with a name of its own (UP's default ids come from a process-wide
+    counter, so the written HDDL would depend on what was built before)."""
+    m.add_subtask(task, *args, ident=f"t{len(m.subtasks) + 1}")

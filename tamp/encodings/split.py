@@ -81,7 +81,7 @@ def wrap_in_tasks(
         for b in actions:
             m = Method(f"do_{b.name}", params)
             m.set_task(task, *m.parameters)
-            m.add_subtask(b, *m.parameters)
+            m.add_subtask(b, *m.parameters, ident="t1")
             problem.add_method(m)
         tasks[name] = task
     return tasks
