@@ -43,7 +43,11 @@ view: $(STAMP)
 	$(BIN)/tamp view
 
 bench: $(STAMP)
-	$(BIN)/python bench/planners.py
+	$(BIN)/python bench/planners.py --timeout 20
+	$(BIN)/python bench/htn_engine.py --timeout 20
+	$(BIN)/python bench/aries_suite.py
+	$(BIN)/python bench/compare.py
+	$(BIN)/python bench/chapter6.py
 
 clean:
 	rm -rf $(VENV) build .pytest_cache .mypy_cache .ruff_cache
