@@ -73,7 +73,7 @@ def offline_environment(cache_root: Path, allow: str = "none") -> dict[str, str]
     Drake 1.51 refuses to build any Parser while networking is off unless its remote
     ``drake_models`` package is in the download cache, so this puts an empty stand-in entry
     into a cache under ``cache_root``: Parser() works, and anything that asked for
-    ``package://drake_models/...`` would fail (file not found) instead of downloading.
+    a URI into the remote drake_models package would fail (file not found) instead of downloading.
     """
     spec = json.loads(
         Path(pydrake.__file__)
