@@ -1,32 +1,38 @@
 """Run one function over many items, locally or on a Dask cluster, as results finish.
 
-``map_unordered`` yields each result as soon as it is ready (not in input order):
-jobs = 1 runs in this process, jobs > 1 in a ``ProcessPoolExecutor`` of forked
-workers, and ``scheduler="tcp://HOST:PORT"`` submits to a running Dask scheduler.
-Each planning call already runs in a private directory of its own (the runner's
-child), so workers may share one.
+A thin layer over ``tamp.bench.executors`` (the comparison harness's executor), adding
+a progress bar and plain results: ``map_unordered`` yields each ``fn(item)`` as soon as
+it is ready (not in input order); jobs = 1 runs in this process, jobs > 1 in a pool of
+worker processes, and ``scheduler="tcp://HOST:PORT"`` submits to a running Dask
+scheduler. A task that could not execute raises ``TampError``.
 """
 
 from __future__ import annotations
 
 import multiprocessing as mp
 from collections.abc import Callable, Iterator, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
-from typing import Any, TypeVar
+from dataclasses import dataclass
+from typing import Generic, TypeVar
 
 from tqdm import tqdm
 
+from tamp.bench import executors
 from tamp.errors import TampError
 
 T = TypeVar("T")
 R = TypeVar("R")
 
 
-def _call_allowed_to_fork(fn: Callable[[T], R], item: T) -> R:
+@dataclass(frozen=True)
+class _AllowedToFork(Generic[T, R]):
     """A Dask task. Dask workers run as daemons, which may not start children, but the
     planner runner forks one per call (and kills that child's process group itself)."""
-    mp.current_process()._config["daemon"] = False  # type: ignore[attr-defined]
-    return fn(item)
+
+    fn: Callable[[T], R]
+
+    def __call__(self, item: T) -> R:
+        mp.current_process()._config["daemon"] = False  # type: ignore[attr-defined]
+        return self.fn(item)
 
 
 def map_unordered(
@@ -43,49 +49,15 @@ def map_unordered(
     """
     if jobs < 1:
         raise TampError(f"--jobs must be at least 1, got {jobs}")
+    if scheduler is not None and not scheduler.startswith("tcp://"):
+        raise TampError(f"--scheduler must look like tcp://HOST:PORT, got {scheduler!r}")
+    work: Callable[[T], R] = fn if scheduler is None else _AllowedToFork(fn)
     bar = tqdm(total=len(items), desc=progress_desc, unit="ep", disable=progress_desc is None)
     try:
-        if scheduler is not None:
-            results = _dask(fn, items, scheduler)
-        elif jobs == 1 or len(items) <= 1:
-            results = (fn(item) for item in items)
-        else:
-            results = _pool(fn, items, jobs)
-        for r in results:
+        for done in executors.map_unordered(work, items, jobs, scheduler):
+            if done.error is not None:
+                raise TampError(f"a task could not execute: {done.error}")
             bar.update(1)
-            yield r
+            yield done.value  # type: ignore[misc]
     finally:
         bar.close()
-
-
-def _pool(fn: Callable[[T], R], items: Sequence[T], jobs: int) -> Iterator[R]:
-    # fork: workers inherit the loaded modules, and the planner runner forks from them.
-    with ProcessPoolExecutor(
-        max_workers=min(jobs, len(items)),
-        mp_context=mp.get_context("fork"),
-    ) as pool:
-        futures = [pool.submit(fn, item) for item in items]
-        try:
-            for f in as_completed(futures):
-                yield f.result()
-        finally:
-            for f in futures:
-                f.cancel()
-
-
-def _dask(fn: Callable[[T], R], items: Sequence[T], scheduler: str) -> Iterator[R]:
-    if not scheduler.startswith("tcp://"):
-        raise TampError(f"--scheduler must look like tcp://HOST:PORT, got {scheduler!r}")
-    from distributed import Client
-    from distributed import as_completed as dask_completed
-
-    try:
-        client = Client(scheduler, timeout=30)
-    except OSError as e:
-        raise TampError(f"cannot reach the Dask scheduler at {scheduler}: {e}") from None
-    try:
-        futures: Any = client.map(_call_allowed_to_fork, [fn] * len(items), items, pure=False)
-        for f in dask_completed(futures):
-            yield f.result()
-    finally:
-        client.close()

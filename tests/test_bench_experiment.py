@@ -61,12 +61,13 @@ def _job(point: Point, planner: str, timeout: float, isolation: Any) -> Job:
     )
 
 
-def _watch_descendants(stop: threading.Event, seen: dict[int, float]) -> None:
+def _watch_descendants(stop: threading.Event, seen: dict[int, float], before: set[int]) -> None:
     me = psutil.Process()
     while not stop.is_set():
         for p in me.children(recursive=True):
-            with contextlib.suppress(psutil.Error):
-                seen.setdefault(p.pid, p.create_time())
+            if p.pid not in before:
+                with contextlib.suppress(psutil.Error):
+                    seen.setdefault(p.pid, p.create_time())
         time.sleep(0.05)
 
 
@@ -83,8 +84,11 @@ def test_a_planner_ignoring_its_timeout_is_killed_with_all_its_processes(isolati
     # tamer ignores UP's timeout: only the hard limit (timeout + grace) stops it.
     point = parse_suite({"grid": {"pieces": 10, "seeds": 1}}).points[0]
     seen: dict[int, float] = {}
+    # Processes started earlier in the session (e.g. multiprocessing's resource tracker,
+    # which lives as long as the interpreter) are not this run's.
+    before = {p.pid for p in psutil.Process().children(recursive=True)}
     stop = threading.Event()
-    watcher = threading.Thread(target=_watch_descendants, args=(stop, seen), daemon=True)
+    watcher = threading.Thread(target=_watch_descendants, args=(stop, seen, before), daemon=True)
     watcher.start()
     try:
         start = time.perf_counter()
@@ -103,7 +107,7 @@ def test_a_planner_ignoring_its_timeout_is_killed_with_all_its_processes(isolati
     time.sleep(0.2)
     survivors = [pid for pid, created in seen.items() if _alive(pid, created)]
     assert survivors == []
-    assert psutil.Process().children(recursive=True) == []
+    assert [p for p in psutil.Process().children(recursive=True) if p.pid not in before] == []
 
 
 def test_a_crash_is_a_record_with_the_error_kept() -> None:

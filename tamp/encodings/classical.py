@@ -63,8 +63,8 @@ def level_bounds(inst: Instance) -> Levels:
     p = inst.params
     k0, m0 = inst.init.table_observations, inst.init.rotation_observations
     return Levels(
-        k_max=max(levels.k_min(p) + p.extra_levels, k0),
-        m_max=max(levels.m_min(p) + p.extra_levels, m0),
+        k_max=max(levels.k_max(p), k0),
+        m_max=max(levels.m_max(p), m0),
         k0=k0,
         m0=m0,
     )
