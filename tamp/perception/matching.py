@@ -98,7 +98,7 @@ def template_mask(shape: Shape, angle_deg: float, config: MatchConfig) -> Mask:
 @dataclass(frozen=True, eq=False)
 class _Templates:
     angles: Array
-    packed: npt.NDArray[np.uint8]
+    packed: npt.NDArray[np.uint64]
     radius_px: float
     period: float
 
@@ -118,19 +118,17 @@ class TemplateBank:
         stack = np.stack([template_mask(shape, float(a), cfg) for a in angles])
         pts = np.array(shape.outline, dtype=np.float64)
         radius = math.sqrt(cfg.area_px / _polygon_area(pts))  # outlines have circumradius 1
-        return _Templates(
-            angles, np.packbits(stack.reshape(n, -1), axis=1), radius, shape.period_deg
-        )
+        return _Templates(angles, _pack(stack.reshape(n, -1)), radius, shape.period_deg)
 
     @property
     def shape_ids(self) -> tuple[str, ...]:
         return tuple(self._shapes)
 
-    def compare(self, canvas: Mask, shape_id: str) -> ShapeMatch:
-        """Algorithm 6 of a rectified blob (``rectify``) against one shape."""
+    def compare(self, blob: Rectified, shape_id: str) -> ShapeMatch:
+        """Algorithm 6 of a rectified blob against one shape."""
         t = self._templates[shape_id]
-        blob = np.packbits(canvas.reshape(1, -1), axis=1)
-        errors = np.bitwise_count(t.packed ^ blob).sum(axis=1).astype(np.float64)
+        packed = _pack(blob.canvas.reshape(1, -1))
+        errors = np.bitwise_count(t.packed ^ packed).sum(axis=1, dtype=np.int64).astype(np.float64)
         i = int(np.argmin(errors))
         angle = float(t.angles[i])
         n = len(errors)
@@ -140,29 +138,33 @@ class TemplateBank:
             denom = e0 - 2 * e1 + e2
             if denom > 0:
                 angle += 0.5 * (e0 - e2) / denom * (t.period / n)
-        radius = max(t.radius_px, _blob_radius(canvas, self.config.centre)) + 0.5
+        radius = max(t.radius_px, blob.radius_px) + 0.5
         sim = 1.0 - float(errors[i]) / (math.pi * radius * radius)
         return ShapeMatch(shape_id, max(0.0, sim), angle % t.period, int(errors[i]))
 
-    def compare_all(self, canvas: Mask, shape_ids: Sequence[str]) -> tuple[ShapeMatch, ...]:
-        return tuple(self.compare(canvas, s) for s in shape_ids)
+    def compare_all(self, blob: Rectified, shape_ids: Sequence[str]) -> tuple[ShapeMatch, ...]:
+        return tuple(self.compare(blob, s) for s in shape_ids)
 
 
-def _blob_radius(canvas: Mask, centre: float) -> float:
-    v, u = np.nonzero(canvas)
-    if len(u) == 0:
-        return 0.0
-    return float(np.sqrt(np.max((u - centre) ** 2 + (v - centre) ** 2)))
+def _pack(rows: Mask) -> npt.NDArray[np.uint64]:
+    """Boolean rows packed into 64-bit words (zero-padded), for XOR and popcount."""
+    packed = np.packbits(rows, axis=1)
+    pad = (-packed.shape[1]) % 8
+    if pad:
+        packed = np.pad(packed, ((0, 0), (0, pad)))
+    return np.ascontiguousarray(packed).view(np.uint64)
 
 
 @dataclass(frozen=True, eq=False)
 class Rectified:
-    """A blob on the canvas: its mask, its centroid (x, y) in the plane frame (m) and its area
-    in the plane (m^2)."""
+    """A blob on the canvas: its mask, its centroid (x, y) in the plane frame (m), its area in
+    the plane (m^2) and the radius (canvas pixels) of the circle about the canvas centre that
+    holds it."""
 
     canvas: Mask
     centre: tuple[float, float]
     area_m2: float
+    radius_px: float
 
 
 def rectify(segment: Segment, camera: PinholeCamera, X_CF: Array, config: MatchConfig) -> Rectified:
@@ -177,33 +179,28 @@ def rectify(segment: Segment, camera: PinholeCamera, X_CF: Array, config: MatchC
     ((cx, cy),) = camera.pixel_to_plane(X_CF, np.array([segment.centroid()]))
     scale = math.sqrt(config.area_px / _NOMINAL_AREA_M2)  # canvas pixels per metre
     c = config.centre
+    size = (config.canvas, config.canvas)
+    flags = cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP
     for _ in range(2):
-        canvas_to_plane = np.array(
-            [[1 / scale, 0.0, cx - c / scale], [0.0, 1 / scale, cy - c / scale], [0, 0, 1]]
-        )
         warped = cv2.warpPerspective(
-            mask,
-            H_crop @ canvas_to_plane,
-            (config.canvas, config.canvas),
-            flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP,
-            borderMode=cv2.BORDER_CONSTANT,
-            borderValue=0.0,
+            mask, H_crop @ _canvas_to_plane(cx, cy, scale, c), size, flags=flags
         )
-        area = float(warped.sum())
-        if area <= 0:
+        m = cv2.moments(warped)
+        if m["m00"] <= 0:
             raise TampError("a blob vanished on rectification (degenerate plane?)")
-        v, u = np.mgrid[0 : config.canvas, 0 : config.canvas]
-        du, dv = float((warped * u).sum() / area) - c, float((warped * v).sum() / area) - c
-        area_m2 = area / scale**2
+        du, dv = m["m10"] / m["m00"] - c, m["m01"] / m["m00"] - c
+        area_m2 = m["m00"] / scale**2
         cx, cy = cx + du / scale, cy + dv / scale
         scale = math.sqrt(config.area_px / area_m2)
-    canvas_to_plane = np.array(
-        [[1 / scale, 0.0, cx - c / scale], [0.0, 1 / scale, cy - c / scale], [0, 0, 1]]
-    )
     warped = cv2.warpPerspective(
-        mask,
-        H_crop @ canvas_to_plane,
-        (config.canvas, config.canvas),
-        flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP,
+        mask, H_crop @ _canvas_to_plane(cx, cy, scale, c), size, flags=flags
     )
-    return Rectified(warped >= 0.5, (cx, cy), area_m2)
+    canvas = warped >= 0.5
+    v, u = np.nonzero(canvas)
+    radius = float(np.sqrt(np.max((u - c) ** 2 + (v - c) ** 2))) if len(u) else 0.0
+    return Rectified(canvas, (cx, cy), area_m2, radius)
+
+
+def _canvas_to_plane(cx: float, cy: float, scale: float, c: float) -> Array:
+    """Canvas pixel (column, row, 1) -> plane (x, y, 1): (cx, cy) at the canvas centre c."""
+    return np.array([[1 / scale, 0.0, cx - c / scale], [0.0, 1 / scale, cy - c / scale], [0, 0, 1]])

@@ -25,7 +25,7 @@ import numpy.typing as npt
 from tamp.errors import TampError
 from tamp.perception import centroids as ct
 from tamp.perception.camera import Frame
-from tamp.perception.filters import FilterConfig, filter_frames
+from tamp.perception.filters import FilterConfig, TemporalAverager, spatial_filter
 from tamp.perception.geometry import Array, PinholeCamera, inverse, transform
 from tamp.perception.matching import MatchConfig, Rectified, TemplateBank, rectify
 from tamp.perception.observation import HeldView, PerceivedBlob, ShapeScore, TableView
@@ -117,14 +117,31 @@ class Pipeline:
         self.config = config or PipelineConfig()
         self.bank = TemplateBank(self.config.match)
         self.ranges = self.config.segmentation.colour_ranges()
+        self.averager = TemporalAverager(self.config.filter.frames)
+
+    def _filter(
+        self, frames: Sequence[Frame], keep_window: bool, clock: _Clock
+    ) -> tuple[npt.NDArray[np.uint8], npt.NDArray[np.float32]]:
+        """Push the frames into the temporal window (emptied first unless ``keep_window``)
+        and filter the window's average."""
+        with clock.stage("filter"):
+            if not keep_window:
+                self.averager.reset()
+            if not frames and not len(self.averager):
+                raise TampError("perception needs at least one frame")
+            for f in frames:
+                self.averager.push(f)
+            rgb, depth = self.averager.average()
+            return spatial_filter(rgb, self.config.filter), depth
 
     # -- table -------------------------------------------------------------------------------
 
-    def table(self, frames: Sequence[Frame]) -> Result:
-        """Every piece on the table in the last ``filter.frames`` of ``frames``."""
+    def table(self, frames: Sequence[Frame], keep_window: bool = False) -> Result:
+        """Every piece on the table in the last ``filter.frames`` frames: those of ``frames``,
+        after the window's earlier ones with ``keep_window`` (a stream: one new frame per
+        call), else of ``frames`` alone (a new scene)."""
         cfg, clock = self.config, _Clock()
-        with clock.stage("filter"):
-            rgb, depth = filter_frames(frames, cfg.filter)
+        rgb, depth = self._filter(frames, keep_window, clock)
         with clock.stage("segment"):
             seg = segment_table(rgb, cfg.segmentation)
         plane = ct.table_plane(cfg.table_top_z + cfg.piece_height)
@@ -141,18 +158,19 @@ class Pipeline:
     def show(
         self,
         frames: Sequence[Frame],
-        expected_W: Sequence[float],
+        expected_W: Sequence[float] | Array,
         R_WF: Array | None = None,
         colour: str | None = None,
+        keep_window: bool = False,
     ) -> Result:
         """The piece the picker shows, expected with its centroid at ``expected_W``. Its face
         is compared in the plane with axes ``R_WF`` (default: the camera's, z along the
         optical axis), whose z must be the piece's own z axis (pointing away from the camera
         for the bottom face); the rotation is about that axis. ``colour``: the held blob's
-        known colour (default: the mean colour of the segmented pixels)."""
+        known colour (default: the mean colour of the segmented pixels). Frames and
+        ``keep_window`` as for ``table``."""
         cfg, clock = self.config, _Clock()
-        with clock.stage("filter"):
-            rgb, depth = filter_frames(frames, cfg.filter)
+        rgb, depth = self._filter(frames, keep_window, clock)
         expected = np.asarray(expected_W, dtype=np.float64)
         distance = float((inverse(self.camera.X_WC) @ np.append(expected, 1.0))[2])
         if distance <= 0:
@@ -178,16 +196,17 @@ class Pipeline:
     def cavity(
         self,
         frames: Sequence[Frame],
-        expected_W: Sequence[float],
+        expected_W: Sequence[float] | Array,
         R_WF: Array | None = None,
         shapes: Sequence[str] = SHAPE_IDS,
+        keep_window: bool = False,
     ) -> Result:
         """The cavity the catcher presents, expected with its centre at ``expected_W``, facing
         the camera; compared with ``shapes`` in the plane with axes ``R_WF`` (default: the
-        camera's x, and y and z flipped, so z points out of the toy towards the camera)."""
+        camera's x, and y and z flipped, so z points out of the toy towards the camera).
+        Frames and ``keep_window`` as for ``table``."""
         cfg, clock = self.config, _Clock()
-        with clock.stage("filter"):
-            rgb, depth = filter_frames(frames, cfg.filter)
+        rgb, depth = self._filter(frames, keep_window, clock)
         expected = np.asarray(expected_W, dtype=np.float64)
         distance = float((inverse(self.camera.X_WC) @ np.append(expected, 1.0))[2])
         if distance <= 0:
@@ -271,7 +290,7 @@ class Pipeline:
         with clock.stage("match"):
             rect = rectify(segment, self.camera, X_CF, cfg.match)
             ids = shapes if shapes is not None else tuple(s.id for s in shapes_of_colour(colour))
-            matches = self.bank.compare_all(rect.canvas, ids)
+            matches = self.bank.compare_all(rect, ids)
         with clock.stage("centroid"):
             face = ct.face_point_W(X_WF, rect.centre)
             behind = cfg.piece_height / 2 if depth_behind is None else depth_behind

@@ -182,10 +182,10 @@ def pose_cavity(cam: StationCamera, presented: PresentedCavity) -> None:
     cam.set_piece_poses({s: None for s in SHAPE_IDS})
 
 
-def face_rotation_deg(camera: PinholeCamera, X_WF_axes: Array, X_WB: Array) -> float:
-    """The angle (degrees) of body B's x axis about the z axis of a plane frame whose axes
-    (3x3, world) are ``X_WF_axes``: the rotation perception should measure."""
-    R_FB = X_WF_axes.T @ X_WB[:3, :3]
+def face_rotation_deg(R_WF: Array, X_WB: Array) -> float:
+    """The angle (degrees, in [0, 360)) of body B's x axis about the z axis of a plane frame
+    with axes R_WF (3x3, world): the rotation perception should measure."""
+    R_FB = R_WF.T @ X_WB[:3, :3]
     return math.degrees(math.atan2(R_FB[1, 0], R_FB[0, 0])) % 360.0
 
 

@@ -176,40 +176,45 @@ def segment_table(rgb: Image, config: SegmentationConfig) -> Segmentation:
     hsv: Image = np.asarray(cv2.cvtColor(image, cv2.COLOR_RGB2HSV), dtype=np.uint8)
     ranges = config.colour_ranges()
     selections = {r.colour: r.mask(hsv) for r in ranges}
-    markers = np.zeros(image.shape[:2], dtype=np.int32)
     any_colour = np.zeros(image.shape[:2], dtype=np.uint8)
-    erode = disc(config.erode_radius) if config.erode_radius > 0 else None
-    for k, r in enumerate(ranges):
-        sel = selections[r.colour]
+    for sel in selections.values():
         any_colour |= sel
-        sure = cv2.erode(sel, erode) if erode is not None else sel
-        markers[sure > 0] = k + 2
-    dilated = cv2.dilate(any_colour, disc(config.dilate_radius))
-    markers[dilated == 0] = BACKGROUND
+    dilated = np.asarray(cv2.dilate(any_colour, disc(config.dilate_radius)), dtype=np.uint8)
+    contours, _ = cv2.findContours(dilated, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+    markers = np.full(image.shape[:2], BACKGROUND, dtype=np.int32)
     labels = np.full(image.shape[:2], BACKGROUND, dtype=np.int32)
-    count, parts, stats, _ = cv2.connectedComponentsWithStats(dilated, connectivity=8)
+    erode = disc(config.erode_radius) if config.erode_radius > 0 else None
     h, w = image.shape[:2]
     segments = []
-    for i in range(1, count):
-        x, y, bw, bh, _ = (int(v) for v in stats[i])
+    for contour in contours:
+        x, y, bw, bh = cv2.boundingRect(contour)
         # A 2-pixel margin of sure background: OpenCV marks a window's outer frame as lines.
         x0, y0, x1, y1 = max(0, x - 2), max(0, y - 2), min(w, x + bw + 2), min(h, y + bh + 2)
-        window = markers[y0:y1, x0:x1].copy()
-        cv2.watershed(np.ascontiguousarray(image[y0:y1, x0:x1]), window)
-        mine = parts[y0:y1, x0:x1] == i
-        labels[y0:y1, x0:x1][mine] = window[mine]
+        mine = np.zeros((y1 - y0, x1 - x0), dtype=np.uint8)
+        cv2.drawContours(mine, [contour], -1, 1, thickness=-1, offset=(-x0, -y0))
+        inside = mine > 0
+        window = np.zeros((y1 - y0, x1 - x0), dtype=np.int32)
+        present = []
         for k, r in enumerate(ranges):
+            sel = selections[r.colour][y0:y1, x0:x1]
+            if not sel[inside].any():
+                continue
+            sure = cv2.erode(sel, erode) if erode is not None else sel
+            window[(sure > 0) & inside] = k + 2
+            present.append((k, r, sel))
+        window[dilated[y0:y1, x0:x1] == 0] = BACKGROUND
+        markers[y0:y1, x0:x1][inside] = window[inside]
+        cv2.watershed(np.ascontiguousarray(image[y0:y1, x0:x1]), window)
+        labels[y0:y1, x0:x1][inside] = window[inside]
+        for k, r, sel in present:
             # Watershed lines (-1) between a blob and the background go to the blob where
             # the pixel has the blob's colour, so blobs are not eroded by the line.
-            coloured = selections[r.colour][y0:y1, x0:x1] > 0
-            region = mine & ((window == k + 2) | ((window == -1) & coloured))
-            if not region.any():
-                continue
-            n, comp, cstats, _ = cv2.connectedComponentsWithStats(
+            region = inside & ((window == k + 2) | ((window == -1) & (sel > 0)))
+            n, comp, stats, _ = cv2.connectedComponentsWithStats(
                 region.astype(np.uint8), connectivity=8
             )
             for j in range(1, n):
-                cx, cy, cw, ch, area = (int(v) for v in cstats[j])
+                cx, cy, cw, ch, area = (int(v) for v in stats[j])
                 if area >= config.min_area:
                     mask = comp[cy : cy + ch, cx : cx + cw] == j
                     segments.append(

@@ -1,0 +1,469 @@
+"""The perception pipeline on rendered scenes: detection, identity, errors, noise, timing.
+
+    .venv/bin/python bench/perception.py [--layouts 50] [--shows 100] [--repeats 16]
+
+Writes bench/results/perception.md, perception.json (the figures a test re-checks) and the
+plots perception-fusion.png and perception-similarity.png. Every scene is rendered by the
+station's RgbdSensor (VTK) and observed through the default Kinect noise
+(``tamp.perception.camera.KinectNoise``) with the default pipeline (a 5-frame temporal
+average and a Gaussian of sigma 1, Algorithm 5, rectified Algorithm 6):
+
+1. table: the generator's layouts ``tamp generate --pieces 1+k%10 --seed k``, k < --layouts,
+   one observation each (precision, recall, colour, identity, position and rotation errors);
+2. repeatability: --repeat-scenes ten-piece layouts observed --repeats times each (the
+   per-observation standard deviations; the fused estimate's error against n);
+3. SHOW: --shows pieces held face on at 0.4 to 0.8 m (seeded shape, distance, yaw, a few cm
+   off the axis and up to 2 degrees of tilt) over another layout on the table; and
+   --repeat-scenes of them observed --repeats times (rotation repeatability);
+4. the ten cavities presented by the catcher (IK), once each;
+5. time per frame of each stage in a stream (one new frame into a full window), on this
+   machine (shared: the load average is recorded).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import platform
+import tempfile
+import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from tamp.perception.camera import KinectNoise, noisy_frames
+from tamp.perception.filters import FilterConfig
+from tamp.perception.measure import (
+    PieceTrial,
+    cavity_trial,
+    repeatability,
+    show_trial,
+    similarity_stats,
+    table_trial,
+    wrapped_error,
+)
+from tamp.perception.pipeline import STAGES, Pipeline, PipelineConfig
+from tamp.perception.scenes import (
+    ShowPose,
+    generated_layout,
+    perception_station_camera,
+    pose_table,
+    solve_cavity_presentation,
+)
+from tamp.shapes import COLOURS, SHAPE_IDS, get_shape, shapes_of_colour
+from tamp.sim.models import offline_environment
+
+ROOT = Path(__file__).resolve().parents[1]
+THESIS_PENTAGON_ROW = {"pentagon": 0.9159, "trapezium": 0.8202, "trapezoid": 0.6816}
+THESIS_GOOD_GRIP = 0.78
+P_SHARPEN = 4.0
+
+
+def show_poses(count: int, seed: int) -> list[tuple[ShowPose, int]]:
+    """Seeded SHOW poses, each with the seed of the layout on the table behind it."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for k in range(count):
+        shape = SHAPE_IDS[k % len(SHAPE_IDS)]
+        pose = ShowPose(
+            shape,
+            distance=float(rng.uniform(0.4, 0.8)),
+            yaw_deg=float(rng.uniform(0.0, 360.0)),
+            lateral=(float(rng.uniform(-0.03, 0.03)), float(rng.uniform(-0.03, 0.03))),
+            tilt_deg=(float(rng.uniform(-2.0, 2.0)), float(rng.uniform(-2.0, 2.0))),
+        )
+        out.append((pose, 5000 + seed * 1000 + k))
+    return out
+
+
+def behind(shape: str, layout_seed: int) -> list[Any]:
+    return [p for p in generated_layout(10, layout_seed) if p.shape != shape]
+
+
+def pct(values: Sequence[float], q: float) -> float:
+    return float(np.percentile(np.asarray(values, dtype=np.float64), q)) if values else math.nan
+
+
+def sharpened_entropy(row: Sequence[float], p: float = P_SHARPEN) -> float:
+    """Normalised entropy (bits / log2 n) of a similarity row raised to p and normalised."""
+    b = np.asarray(row, dtype=np.float64) ** p
+    q = b / b.sum()
+    return float(-(q * np.log2(q)).sum() / math.log2(len(q)))
+
+
+def run(args: argparse.Namespace) -> dict[str, Any]:
+    noise = KinectNoise()
+    cam = perception_station_camera()
+    pipe = Pipeline(cam.camera)
+    rng = np.random.default_rng(args.seed)
+    out: dict[str, Any] = {"noise": noise.__dict__, "filter": pipe.config.filter.__dict__}
+    started = time.perf_counter()
+
+    # 1. Table layouts, with stream timings.
+    table: list[PieceTrial] = []
+    layouts, spurious, stream, windows = [], 0, [], []
+    for k in range(args.layouts):
+        layout = generated_layout(1 + k % 10, k)
+        (trial,), clean = table_trial(cam, pipe, layout, noise, rng)
+        table.extend(trial.pieces)
+        spurious += trial.spurious
+        windows.append(trial.timings)
+        found = sum(p.found for p in trial.pieces)
+        layouts.append(
+            {"seed": k, "pieces": len(layout), "found": found, "spurious": trial.spurious,
+             "identity": sum(p.identity_ok for p in trial.pieces)}
+        )  # fmt: skip
+        result = pipe.table(noisy_frames(clean, noise, rng, 1), keep_window=True)
+        stream.append(result.timings)
+    out["layouts"] = layouts
+    out["table"] = summarise(table, spurious)
+    out["timing"] = {
+        "stream": timing_stats(stream),
+        "window": timing_stats(windows),
+        "load_average": os.getloadavg(),
+        "cpu": platform.processor() or platform.machine(),
+        "cores": os.cpu_count(),
+    }
+
+    # 2. Repeatability of table observations, default window and single frames.
+    single = Pipeline(cam.camera, PipelineConfig(filter=FilterConfig(frames=1)))
+    rep: dict[str, Any] = {}
+    fusion_errors: dict[str, list[list[float]]] = {"window": [], "frame": []}
+    for name, p in (("window", pipe), ("frame", single)):
+        per_axis: list[list[list[float]]] = [[], [], []]
+        errors = []
+        for j in range(args.repeat_scenes):
+            layout = generated_layout(10, 1000 + j)
+            trials, _ = table_trial(cam, p, layout, noise, rng, args.repeats)
+            for i in range(len(layout)):
+                est = [t.pieces[i].position_error for t in trials if t.pieces[i].found]
+                if len(est) < args.repeats:
+                    continue
+                arr = np.array(est)
+                for a in range(3):
+                    per_axis[a].append(list(arr[:, a]))
+                errors.append(arr)
+        rep[name] = {
+            "std_m": [repeatability(s) for s in per_axis],
+            "rms_m": [float(np.sqrt(np.mean(np.concatenate([e[:, a] for e in errors]) ** 2)))
+                      for a in range(3)],
+            "bias_m": [float(np.mean(np.concatenate([e[:, a] for e in errors]))) for a in range(3)],
+            "series": len(errors),
+        }  # fmt: skip
+        fusion_errors[name] = [
+            [float(np.linalg.norm(e[:n].mean(axis=0))) for n in range(1, args.repeats + 1)]
+            for e in errors
+        ]
+    out["repeatability"] = rep
+
+    # 3. SHOW poses, then repeated shows.
+    shows: list[PieceTrial] = []
+    for pose, seed in show_poses(args.shows, args.seed):
+        (pair,), _ = show_trial(cam, pipe, pose, noise, rng, 1, behind(pose.shape, seed))
+        shows.append(pair[0])
+    out["show"] = summarise(shows, 0)
+    rot_series, rot_fusion = [], []
+    for pose, seed in show_poses(args.repeat_scenes, args.seed + 1):
+        pairs, _ = show_trial(cam, pipe, pose, noise, rng, args.repeats, behind(pose.shape, seed))
+        errs = [t.rotation_error_deg for t, _ in pairs if t.rotation_error_deg is not None]
+        if len(errs) == args.repeats:
+            rot_series.append(errs)
+            period = get_shape(pose.shape).period_deg
+            rot_fusion.append(
+                [abs(wrapped_error(float(np.mean(errs[:n])), 0.0, period))
+                 for n in range(1, args.repeats + 1)]
+            )  # fmt: skip
+    out["show_repeatability"] = {
+        "std_deg": repeatability(rot_series),
+        "rms_deg": float(np.sqrt(np.mean(np.concatenate(rot_series) ** 2))),
+        "series": len(rot_series),
+    }
+
+    # 4. Cavities.
+    cavities = []
+    for shape in SHAPE_IDS:
+        presented = solve_cavity_presentation(cam, shape)
+        trial, _ = cavity_trial(cam, pipe, presented, noise, rng)
+        cavities.append(trial)
+    out["cavity"] = summarise(cavities, 0)
+    out["cavity"]["trials"] = [
+        {"shape": t.shape, "found": t.found, "best": t.best,
+         "position_error_mm": None if t.position_error is None
+         else round(1000 * float(np.linalg.norm(t.position_error)), 2),
+         "rotation_error_deg": None if t.rotation_error_deg is None
+         else round(t.rotation_error_deg, 2)}
+        for t in cavities
+    ]  # fmt: skip
+    pose_table(cam, ())
+    out["similarity"] = {
+        "table": stats_json(similarity_stats(table)),
+        "show": stats_json(similarity_stats(shows)),
+    }
+    out["wall_s"] = time.perf_counter() - started
+    write_plots(args.out, fusion_errors, rot_fusion, out, args.repeats)
+    return out
+
+
+def summarise(trials: Sequence[PieceTrial], spurious: int) -> dict[str, Any]:
+    found = [t for t in trials if t.found]
+    pos = [1000 * float(np.linalg.norm(t.position_error)) for t in found if t.position_error]
+    rot = [abs(t.rotation_error_deg) for t in found if t.rotation_error_deg is not None]
+    per_shape = {
+        s: {
+            "trials": sum(t.shape == s for t in trials),
+            "identity": sum(t.identity_ok for t in trials if t.shape == s),
+        }
+        for s in SHAPE_IDS
+    }
+    n = len(trials)
+    return {
+        "pieces": n,
+        "found": len(found),
+        "spurious": spurious,
+        "precision": len(found) / (len(found) + spurious) if found or spurious else math.nan,
+        "recall": len(found) / n if n else math.nan,
+        "colour_accuracy": sum(t.colour_ok for t in found) / len(found) if found else math.nan,
+        "identity_accuracy": sum(t.identity_ok for t in trials) / n if n else math.nan,
+        "position_mm": {"median": pct(pos, 50), "p95": pct(pos, 95), "max": max(pos, default=0)},
+        "rotation_deg": {"median": pct(rot, 50), "p95": pct(rot, 95), "max": max(rot, default=0)},
+        "per_shape": per_shape,
+    }
+
+
+def timing_stats(timings: Sequence[dict[str, float]]) -> dict[str, dict[str, float]]:
+    out = {}
+    for stage in (*STAGES, "total"):
+        ms = [1000 * (sum(t.values()) if stage == "total" else t[stage]) for t in timings]
+        out[stage] = {"median": pct(ms, 50), "p95": pct(ms, 95)}
+    return out
+
+
+def stats_json(stats: dict[str, dict[str, Any]]) -> dict[str, dict[str, dict[str, float]]]:
+    return {
+        t: {c: {"mean": s.mean, "std": s.std, "count": s.count} for c, s in row.items()}
+        for t, row in stats.items()
+    }
+
+
+def write_plots(
+    out_dir: Path,
+    fusion: dict[str, list[list[float]]],
+    rot_fusion: list[list[float]],
+    result: dict[str, Any],
+    repeats: int,
+) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    n = np.arange(1, repeats + 1)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    ax = axes[0]
+    for name, label in (("frame", "one frame per observation"), ("window", "5-frame window")):
+        errs = np.array(fusion[name]) * 1000
+        rms = np.sqrt((errs**2).mean(axis=0))
+        ax.loglog(n, rms, "o-", label=f"{label}: RMS error of the mean of n")
+        sigma = result["repeatability"][name]["std_m"]
+        s3 = 1000 * math.sqrt(sum(s * s for s in sigma))
+        ax.loglog(n, s3 / np.sqrt(n), "--", color=ax.lines[-1].get_color(), alpha=0.6,
+                  label=f"{label}: sigma/sqrt(n), sigma = {s3:.2f} mm")  # fmt: skip
+    ax.set_xlabel("observations fused, n")
+    ax.set_ylabel("3-D centroid error of the fused estimate (mm)")
+    ax.set_title("Table pieces: fused position error")
+    ax.legend(fontsize=7)
+    ax.grid(True, which="both", alpha=0.3)
+    ax = axes[1]
+    r = np.array(rot_fusion)
+    ax.loglog(n, np.sqrt((r**2).mean(axis=0)), "o-", label="RMS error of the fused rotation")
+    nu = result["show_repeatability"]["std_deg"]
+    ax.loglog(n, nu / np.sqrt(n), "--", label=f"nu/sqrt(n), nu = {nu:.2f} deg")
+    ax.set_xlabel("show observations fused, n")
+    ax.set_ylabel("rotation error (deg)")
+    ax.set_title("SHOW: fused rotation error")
+    ax.legend(fontsize=7)
+    ax.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out_dir / "perception-fusion.png", dpi=110)
+    plt.close(fig)
+
+    fig, axes = plt.subplots(2, len(COLOURS), figsize=(13, 6.4))
+    for row, view in enumerate(("table", "show")):
+        stats = result["similarity"][view]
+        for col, colour in enumerate(COLOURS):
+            ids = [s.id for s in shapes_of_colour(colour)]
+            m = np.array([[stats.get(t, {}).get(c, {}).get("mean", np.nan) for c in ids]
+                          for t in ids])  # fmt: skip
+            ax = axes[row, col]
+            ax.imshow(m, vmin=0.5, vmax=1.0, cmap="viridis")
+            ax.set_xticks(range(len(ids)), ids, rotation=30, fontsize=7)
+            ax.set_yticks(range(len(ids)), ids, fontsize=7)
+            for i in range(len(ids)):
+                for j in range(len(ids)):
+                    ax.text(j, i, f"{m[i, j]:.2f}", ha="center", va="center", fontsize=8,
+                            color="white" if m[i, j] < 0.8 else "black")  # fmt: skip
+            ax.set_title(f"{view}: {colour} (row: true shape)", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out_dir / "perception-similarity.png", dpi=110)
+    plt.close(fig)
+
+
+def markdown(result: dict[str, Any], args: argparse.Namespace) -> str:
+    t, s, c = result["table"], result["show"], result["cavity"]
+    rep, srep = result["repeatability"], result["show_repeatability"]
+    tim = result["timing"]
+    load = ", ".join(f"{v:.1f}" for v in tim["load_average"])
+    lines = [
+        "# Perception on rendered scenes",
+        "",
+        f"`bench/perception.py --layouts {args.layouts} --shows {args.shows} --repeats "
+        f"{args.repeats} --repeat-scenes {args.repeat_scenes} --seed {args.seed}`: "
+        f"{result['wall_s']:.0f} s wall time. Kinect noise: colour std "
+        f"{result['noise']['colour_std']:g}/255, depth std 1.2 mm + 1.9 mm (z - 0.4 m)^2 "
+        "quantised to 1/8-pixel disparity steps; pipeline: 5-frame temporal average, Gaussian "
+        "sigma 1, Algorithm 5 (HSV from tamp.shapes' colours), rectified Algorithm 6 (1-degree "
+        "steps over the symmetry period). The raw figures are in perception.json.",
+        "",
+        "## Detection and identity",
+        "",
+        "| view | pieces | found | spurious | precision | recall | colour | identity "
+        "(argmax = true shape) | position error median / p95 (mm) | rotation error median / "
+        "p95 (deg) |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for name, v in (("table", t), ("SHOW (0.4-0.8 m)", s), ("cavity (IK, ~0.55 m)", c)):
+        lines.append(
+            f"| {name} | {v['pieces']} | {v['found']} | {v['spurious']} | "
+            f"{100 * v['precision']:.1f}% | {100 * v['recall']:.1f}% | "
+            f"{100 * v['colour_accuracy']:.1f}% | {100 * v['identity_accuracy']:.1f}% | "
+            f"{v['position_mm']['median']:.2f} / {v['position_mm']['p95']:.2f} | "
+            f"{v['rotation_deg']['median']:.2f} / {v['rotation_deg']['p95']:.2f} |"
+        )
+    lines += [
+        "",
+        "Table layouts: `tamp generate --pieces 1+k%10 --seed k`; a blob more than 25 mm from "
+        "every placed piece counts as spurious. Position errors are of the piece's 3-D "
+        "centroid; table rotations are yaw about the world z axis, SHOW rotations about the "
+        "optical axis (the camera sees the bottom face), modulo each shape's symmetry. The "
+        "cavity's centre is the thesis's neighbourhood average (its error includes the "
+        "sphere's curvature).",
+        "",
+        "Identity per shape (table / SHOW): "
+        + ", ".join(
+            f"{sid} {t['per_shape'][sid]['identity']}/{t['per_shape'][sid]['trials']}"
+            f" / {s['per_shape'][sid]['identity']}/{s['per_shape'][sid]['trials']}"
+            for sid in SHAPE_IDS
+        )
+        + ".",
+        "",
+        "## Per-observation noise (for sigma_obs and nu_obs)",
+        "",
+        "| observation | std x / y / z (mm) | bias x / y / z (mm) | RMS error x / y / z (mm) |",
+        "|---|---|---|---|",
+    ]
+    for name, label in (("window", "table, 5-frame window (default)"), ("frame", "table, one frame")):
+        r = rep[name]
+        lines.append(
+            f"| {label} | {' / '.join(f'{1000 * v:.2f}' for v in r['std_m'])} | "
+            f"{' / '.join(f'{1000 * v:.2f}' for v in r['bias_m'])} | "
+            f"{' / '.join(f'{1000 * v:.2f}' for v in r['rms_m'])} |"
+        )
+    lines += [
+        "",
+        f"SHOW rotation, 5-frame window: std {srep['std_deg']:.2f} deg, RMS error "
+        f"{srep['rms_deg']:.2f} deg ({srep['series']} poses x {args.repeats} observations).",
+        "",
+        "The std is the spread of repeated observations of a still scene (what fusion "
+        "averages away); the bias is what it cannot (mostly the top face's edge on the "
+        "camera's side, lost to shading). The defaults sigma_obs = 5 mm and nu_obs = 5 deg "
+        "are kept: they are larger than measured here (a conservative margin for the real "
+        "sensor's calibration and grasp errors, which this simulation does not have).",
+        "",
+        "![fused error](perception-fusion.png)",
+        "",
+        "## Similarity per colour, next to the thesis",
+        "",
+        "Mean similarity (eq. 5.1) of a blob of the row's true shape to each template of its "
+        "colour (std in brackets).",
+        "",
+    ]
+    for view in ("table", "show"):
+        stats = result["similarity"][view]
+        lines += [f"**{view}**", "", "| colour | true shape | similarities |", "|---|---|---|"]
+        for colour in COLOURS:
+            for sh in shapes_of_colour(colour):
+                row = stats.get(sh.id, {})
+                cells = ", ".join(
+                    f"{c}: {row[c]['mean']:.3f} ({row[c]['std']:.3f})" for c in row
+                )
+                lines.append(f"| {colour} | {sh.id} | {cells} |")
+        lines.append("")
+    show_pent = result["similarity"]["show"].get("pentagon", {})
+    ours = [show_pent.get(c, {}).get("mean", math.nan) for c in THESIS_PENTAGON_ROW]
+    diag = [result["similarity"]["show"].get(x, {}).get(x, {}).get("mean", math.nan)
+            for x in SHAPE_IDS]  # fmt: skip
+    lines += [
+        "| figure | thesis | here (SHOW) |",
+        "|---|---|---|",
+        f"| true-shape similarity of a good grip (Fig. 6.1) | {THESIS_GOOD_GRIP} | "
+        f"{np.nanmean(diag):.3f} (mean over shapes; {np.nanmin(diag):.3f} to "
+        f"{np.nanmax(diag):.3f}) |",
+        "| shown pentagon vs pentagon / trapezium / trapezoid | "
+        + " / ".join(f"{v}" for v in THESIS_PENTAGON_ROW.values())
+        + " | "
+        + " / ".join(f"{v:.3f}" for v in ours)
+        + " |",
+        f"| that row's normalised entropy after p = {P_SHARPEN:g} | "
+        f"{sharpened_entropy(list(THESIS_PENTAGON_ROW.values())):.2f} | "
+        f"{sharpened_entropy(ours):.2f} |",
+        "",
+        "Rendered pieces are exact prisms seen without blur, so the true template matches "
+        "closely; the thesis's real Kinect images scored lower. The calibrated generator "
+        "(`tamp generate --noise-model measured`) draws from the table figures above "
+        "(`python -m tamp.perception.calibrate` fits them on other seeds).",
+        "",
+        "![similarity](perception-similarity.png)",
+        "",
+        "## Time per frame",
+        "",
+        f"A stream: one new frame into a full 5-frame window, per stage, over the "
+        f"{args.layouts} layouts (median / p95, ms). This machine: {tim['cores']} cores "
+        f"shared with other jobs (load average {load} at the end of the run), so the "
+        "figures are upper bounds.",
+        "",
+        "| stage | stream median | stream p95 | whole window (5 frames) median |",
+        "|---|---|---|---|",
+    ]
+    for stage in (*STAGES, "total"):
+        st, wi = tim["stream"][stage], tim["window"][stage]
+        lines.append(
+            f"| {stage} | {st['median']:.1f} | {st['p95']:.1f} | {wi['median']:.1f} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description="Benchmark the perception pipeline.")
+    p.add_argument("--layouts", type=int, default=50)
+    p.add_argument("--shows", type=int, default=100)
+    p.add_argument("--repeats", type=int, default=16)
+    p.add_argument("--repeat-scenes", type=int, default=8)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--out", type=Path, default=ROOT / "bench" / "results")
+    args = p.parse_args(argv)
+    args.out.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory() as cache:
+        os.environ.update(offline_environment(Path(cache)))
+        result = run(args)
+    (args.out / "perception.json").write_text(json.dumps(result, indent=1, default=float) + "\n")
+    (args.out / "perception.md").write_text(markdown(result, args))
+    print(f"wrote {args.out / 'perception.md'} ({result['wall_s']:.0f} s)")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
