@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test test-slow lint bench domains models render view clean
+.PHONY: demo test test-slow lint bench domains models render view clean notebooks notebooks-html
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -48,6 +48,20 @@ bench: $(STAMP)
 	$(BIN)/python bench/aries_suite.py
 	$(BIN)/python bench/compare.py
 	$(BIN)/python bench/chapter6.py
+
+# JupyterLab on notebooks/, served on localhost only (installs the notebooks extra first).
+NOTEBOOK_STAMP := $(VENV)/.notebooks-installed
+$(NOTEBOOK_STAMP): $(STAMP)
+	$(BIN)/python -m pip install -q -e ".[dev,notebooks]"
+	touch $(NOTEBOOK_STAMP)
+
+notebooks: $(NOTEBOOK_STAMP)
+	$(BIN)/jupyter lab --ServerApp.ip=127.0.0.1 --ServerApp.root_dir=notebooks
+
+# Each notebook run in full (not test mode), rendered to docs/notebooks/NN-name.html.
+notebooks-html: $(STAMP)
+	TAMP_NOTEBOOK_TEST=0 $(BIN)/jupyter nbconvert --to html --execute \
+		--ExecutePreprocessor.timeout=600 --output-dir docs/notebooks notebooks/*.ipynb
 
 clean:
 	rm -rf $(VENV) build .pytest_cache .mypy_cache .ruff_cache

@@ -2,10 +2,13 @@
 
 Each notebook is executed in test mode (``TAMP_NOTEBOOK_TEST=1``: fewer seeds, smaller
 suites) by nbclient on a kernel of this interpreter, and any cell error fails the test.
+The full runs rendered to docs/notebooks/ (``make notebooks-html``) must be there, small,
+and rendered from the notebooks as committed.
 """
 
 from __future__ import annotations
 
+import html
 import json
 import re
 import subprocess
@@ -22,6 +25,8 @@ from tamp.notebook import TEST_MODE_VARIABLE, full_or_test, project_root, runnin
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOK_DIR = ROOT / "notebooks"
 NOTEBOOKS = sorted(NOTEBOOK_DIR.glob("*.ipynb"))
+HTML_DIR = ROOT / "docs" / "notebooks"
+HTML_LIMIT_BYTES = 5 * 1024 * 1024
 KERNEL = "tamp-notebook-test"
 # Per notebook, in test mode; a whole run here takes well under a minute.
 RUN_LIMIT_S = 240
@@ -54,6 +59,21 @@ def test_notebook_is_committed_clean(path: Path) -> None:
         assert not cell.outputs, f"{path.name} cell {i}: clear the outputs before committing"
         assert cell.execution_count is None, f"{path.name} cell {i}: clear the execution count"
     assert "widgets" not in nb.metadata, f"{path.name}: saved widget state; clear it"
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=_ids(NOTEBOOKS))
+def test_rendered_full_run_is_committed_and_current(path: Path) -> None:
+    page = HTML_DIR / f"{path.stem}.html"
+    assert page.is_file(), f"{page} is missing: run `make notebooks-html`"
+    assert page.stat().st_size < HTML_LIMIT_BYTES, f"{page.name} is over 5 MB"
+    text = html.unescape(re.sub(r"<[^>]+>", "", page.read_text()))
+    assert "test mode: False" in text, f"{page.name} is not a full run"
+    nb = nbformat.read(path, as_version=4)
+    stale = [i for i, c in enumerate(nb.cells) if c.cell_type == "code" and c.source not in text]
+    assert not stale, (
+        f"{page.name} was rendered from an older {path.name} (code cells {stale} differ): "
+        "run `make notebooks-html`"
+    )
 
 
 def test_notebook_code_passes_ruff() -> None:
