@@ -30,7 +30,7 @@ lint: $(STAMP)
 	$(BIN)/ruff format tamp tests bench
 
 domains: $(STAMP)
-	$(BIN)/python -m tamp.examples write domains/shape_sorter
+	$(BIN)/tamp export --examples -o domains/shape_sorter
 
 models: $(STAMP)
 	$(BIN)/python -m tamp.sim.models

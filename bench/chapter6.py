@@ -18,7 +18,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from tamp.evaluate import (
+from tamp.bench.episodes import (
     EpisodeRecord,
     EpisodeSpec,
     GroupStats,
@@ -30,8 +30,8 @@ from tamp.evaluate import (
     summarise,
     write_plots,
 )
-from tamp.params import FeedbackGuess, Params
-from tamp.worlds import FaultConfig
+from tamp.domain.params import FeedbackGuess, Params
+from tamp.worlds.abstract import FaultConfig
 
 ROOT = Path(__file__).resolve().parents[1]
 # The contingencies the thesis met (section 6.2): precarious grasps, misses, a fallible user.

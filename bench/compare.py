@@ -13,7 +13,7 @@ import os
 import sys
 from pathlib import Path
 
-from tamp.bench.cli import main_compare
+from tamp.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
 STANDARD = [
@@ -29,4 +29,4 @@ if __name__ == "__main__":
     args = sys.argv[1:]
     if not args:
         os.chdir(ROOT)  # the report names the suite by its path from the repository root
-    raise SystemExit(main_compare(args or STANDARD))
+    raise SystemExit(main(["compare", *(args or STANDARD)]))

@@ -17,7 +17,7 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from tamp.generate import generate
+from tamp.domain.generate import generate
 from tamp.planners.runner import solve
 
 PLANNERS = (

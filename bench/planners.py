@@ -16,7 +16,7 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from tamp.examples import EXAMPLES, example
+from tamp.domain.examples import EXAMPLES, example
 from tamp.planners.registry import ENCODINGS, PLANNERS
 from tamp.planners.runner import solve
 

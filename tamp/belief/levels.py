@@ -11,7 +11,7 @@ import math
 from collections.abc import Callable
 
 from tamp.belief.gaussian import eps_1d, eps_3d, posterior_variance
-from tamp.params import Params
+from tamp.domain.params import Params
 
 COST_ASSUME_POSE = 1.0
 """Cost of assume_pose for either arm."""

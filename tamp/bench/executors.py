@@ -11,10 +11,12 @@ from __future__ import annotations
 
 import itertools
 import multiprocessing as mp
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from dataclasses import dataclass
 from typing import Any, Generic, TypeVar
+
+from tqdm import tqdm
 
 from tamp.errors import TampError
 
@@ -124,3 +126,43 @@ def _done(item: T, fut: Any) -> Done[T, Any]:
         return Done(item, fut.result())
     except Exception as e:  # the task could not execute; the run itself never raises
         return Done(item, None, f"{type(e).__name__}: {e}")
+
+
+@dataclass(frozen=True)
+class _AllowedToFork(Generic[T, R]):
+    """A Dask task. Dask workers run as daemons, which may not start children, but the
+    planner runner forks one per call (and kills that child's process group itself)."""
+
+    fn: Callable[[T], R]
+
+    def __call__(self, item: T) -> R:
+        mp.current_process()._config["daemon"] = False  # type: ignore[attr-defined]
+        return self.fn(item)
+
+
+def map_values(
+    fn: Callable[[T], R],
+    items: Sequence[T],
+    jobs: int = 1,
+    scheduler: str | None = None,
+    progress_desc: str | None = None,
+) -> Iterator[R]:
+    """Yield ``fn(item)`` for every item, in the order they finish.
+
+    ``fn`` and the items must pickle (a module-level function and plain data) unless
+    jobs = 1. A progress bar with counts is shown when ``progress_desc`` is given.
+    """
+    if jobs < 1:
+        raise TampError(f"--jobs must be at least 1, got {jobs}")
+    if scheduler is not None and not scheduler.startswith("tcp://"):
+        raise TampError(f"--scheduler must look like tcp://HOST:PORT, got {scheduler!r}")
+    work: Callable[[T], R] = fn if scheduler is None else _AllowedToFork(fn)
+    bar = tqdm(total=len(items), desc=progress_desc, unit="ep", disable=progress_desc is None)
+    try:
+        for done in map_unordered(work, items, jobs, scheduler):
+            if done.error is not None:
+                raise TampError(f"a task could not execute: {done.error}")
+            bar.update(1)
+            yield done.value  # type: ignore[misc]
+    finally:
+        bar.close()

@@ -24,9 +24,9 @@ from tqdm import tqdm
 
 from tamp.bench.executors import Done, map_unordered
 from tamp.bench.suite import DOMAIN, Point, Suite, SuiteError
-from tamp.bench.worker import Isolation, Task, execute, result_from_json
+from tamp.domain.instance import dumps, loads
 from tamp.errors import TampError
-from tamp.instance import dumps, loads
+from tamp.planners.isolation import Isolation, Task, execute, result_from_json
 from tamp.planners.registry import Encoding, get_planner
 from tamp.planners.results import PlanResult, Status
 

@@ -19,7 +19,7 @@ A suite file looks like::
     memory_mb: 2048
 
 Every instance of the Cartesian product of the grid is generated with
-``tamp.generate.generate``. Anything wrong with the file (an unknown key, a bad value,
+``tamp.domain.generate.generate``. Anything wrong with the file (an unknown key, a bad value,
 an unknown planner) is one ``SuiteError`` naming the file, the key and the value,
 raised before anything runs.
 """
@@ -35,12 +35,12 @@ from typing import Any
 
 import yaml
 
+from tamp.domain.generate import generate
+from tamp.domain.instance import COLOURS, Instance
+from tamp.domain.params import DEFAULT_NOISE, FeedbackGuess, Params
+from tamp.domain.shapes import SHAPES, shapes_of_colour
 from tamp.errors import TampError
-from tamp.generate import DEFAULT_NOISE, generate
-from tamp.instance import COLOURS, Instance
-from tamp.params import FeedbackGuess, Params
 from tamp.planners.registry import ENCODINGS, PLANNERS, Encoding
-from tamp.shapes import SHAPES, shapes_of_colour
 
 DOMAIN = "shape-sorter"
 _DEFAULTS = Params()

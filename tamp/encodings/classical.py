@@ -21,8 +21,6 @@ metric, for the cost-blind planners).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from fractions import Fraction
-from typing import Literal
 
 from unified_planning.model import (
     Fluent,
@@ -36,12 +34,11 @@ from unified_planning.model.metrics import MinimizeActionCosts
 from unified_planning.shortcuts import BoolType, IntType, RealType, UserType
 
 from tamp.belief import levels
+from tamp.domain.instance import Instance
 from tamp.encodings.contexts import belief_graph
+from tamp.encodings.costs import CostMode, CostWriter
 from tamp.encodings.split import split_costs
-from tamp.instance import Instance
 
-CostMode = Literal["real", "integer", "constant", "none"]
-COST_SCALE = 10**6
 PICKER_TARGETS = ("neutral", "show")
 
 
@@ -70,18 +67,6 @@ def level_bounds(inst: Instance) -> Levels:
     )
 
 
-class _Cost:
-    """Turns a real cost into the constant a given cost mode writes."""
-
-    def __init__(self, mode: CostMode) -> None:
-        self.mode = mode
-
-    def __call__(self, value: float) -> Fraction | int:
-        if self.mode in ("integer", "constant"):
-            return round(value * COST_SCALE)
-        return Fraction(value)
-
-
 def build_domain(problem: Problem, inst: Instance, mode: CostMode) -> dict[str, Fluent]:
     """Add the types, fluents, objects, actions, initial state and metric of ``inst``.
 
@@ -91,7 +76,7 @@ def build_domain(problem: Problem, inst: Instance, mode: CostMode) -> dict[str, 
     graph = belief_graph(inst)
     lv = level_bounds(inst)
     p = inst.params
-    cost = _Cost(mode)
+    cost = CostWriter(mode)
     number = IntType() if mode in ("integer", "constant") else RealType()
 
     robot, pose, blob, shape = (UserType(t) for t in ("robot", "pose", "blob", "shape"))

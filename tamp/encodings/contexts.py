@@ -17,7 +17,7 @@ from itertools import permutations
 import numpy as np
 
 from tamp.belief import is_most_likely, match_probabilities, normalised_entropy, sharpen
-from tamp.instance import Instance, Pair
+from tamp.domain.instance import Instance, Pair
 
 # Entries of P below this are Sinkhorn's numerical ghosts of zero: never commit them.
 _MIN_PROBABILITY = 1e-9

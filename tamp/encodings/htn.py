@@ -25,9 +25,10 @@ from typing import Any
 
 from unified_planning.model.htn import HierarchicalProblem, Method, Task
 
-from tamp.encodings.classical import CostMode, build_domain, level_bounds
+from tamp.domain.instance import Instance
+from tamp.encodings.classical import build_domain, level_bounds
+from tamp.encodings.costs import CostMode
 from tamp.encodings.split import split_costs, wrap_in_tasks
-from tamp.instance import Instance
 
 
 def encode_htn(inst: Instance, mode: CostMode = "real") -> HierarchicalProblem:

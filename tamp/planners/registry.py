@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from types import MappingProxyType
 from typing import Literal
 
-from tamp.encodings.classical import CostMode
+from tamp.encodings.costs import CostMode
 from tamp.errors import PlannerError, UnsupportedError
 
 Encoding = Literal["classical", "htn"]

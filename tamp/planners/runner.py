@@ -28,11 +28,12 @@ from unified_planning.model import Problem
 from unified_planning.plans import ActionInstance, SequentialPlan
 from unified_planning.shortcuts import OneshotPlanner, get_environment
 
-from tamp.encodings.actions import GroundAction, to_domain
-from tamp.encodings.classical import CostMode, encode_classical
+from tamp.domain.instance import Instance, dumps, loads
+from tamp.encodings.classical import encode_classical
+from tamp.encodings.costs import CostMode
+from tamp.encodings.ground import GroundAction, to_domain
 from tamp.encodings.htn import encode_htn
 from tamp.encodings.split import original_name
-from tamp.instance import Instance, dumps, loads
 from tamp.planners.registry import PlannerSpec, get_planner
 from tamp.planners.results import PlanResult, Status
 

@@ -2,7 +2,7 @@
 
 ``configure_parser`` registers ``drake_models/`` by its package.xml, so nothing is ever
 downloaded. The pieces, the cavity decals, the sphere and the table are generated from
-``tamp.shapes`` and the constants below; ``python -m tamp.sim.models`` rewrites them and a
+``tamp.domain.shapes`` and the constants below; ``python -m tamp.sim.models`` rewrites them and a
 test fails when the committed files drift from what this module writes.
 """
 
@@ -22,14 +22,12 @@ import pydrake
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 
-from tamp.shapes import CAVITY_SCALE, PIECE_HEIGHT, PIECE_MASS, SHAPES, Shape
+from tamp.domain.scene import TABLE_TOP_Z, TABLE_X, TABLE_Y
+from tamp.domain.shapes import CAVITY_SCALE, PIECE_HEIGHT, PIECE_MASS, SHAPES, Shape
 
 PACKAGE = "tamp_models"
 MODELS_DIR = Path(__file__).resolve().parents[2] / "drake_models"
 
-TABLE_X = (0.44, 1.63)
-TABLE_Y = (-0.49, 0.80)
-TABLE_TOP_Z = 0.72
 TABLE_THICKNESS = 0.04
 TABLE_RGBA = (0.82, 0.82, 0.82, 1.0)
 

@@ -1,17 +1,15 @@
-"""``tamp render``: a camera's colour image of a scenario's station, written as a PNG.
+"""A camera's images of a scenario's station (``tamp render`` writes the colour one as PNG).
 
-``--pose`` sets both arms (``tamp.sim.poses``): ``present`` (the default) shows the picker
-reaching towards the sphere the catcher holds in the insertion region, with every piece on
-the table still in view; ``neutral`` is the station's start pose (no arm in the Kinect's
-view). ``--camera`` picks the Kinect (default) or ``overview``, a virtual camera farther away
-that sees the whole scene. The cameras render with VTK through EGL (headless, no display
-needed). pydrake and OpenCV are imported only when the command runs.
+The pose sets both arms (``tamp.sim.poses``): ``present`` shows the picker reaching towards
+the sphere the catcher holds in the insertion region, with every piece on the table still in
+view; ``neutral`` is the station's start pose (no arm in the Kinect's view). The camera is
+the Kinect or ``overview``, a virtual camera farther away that sees the whole scene. The
+cameras render with VTK through EGL (headless, no display needed). pydrake and OpenCV are
+imported only when a function runs.
 """
 
 from __future__ import annotations
 
-import argparse
-import sys
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -146,63 +144,3 @@ def write_png(rgb: npt.NDArray[np.uint8], path: Path) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     if not cv2.imwrite(str(path), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR)):
         raise TampError(f"cannot write {path}")
-
-
-def add_render_parser(
-    subparsers: argparse._SubParsersAction[argparse.ArgumentParser],
-) -> argparse.ArgumentParser:
-    p = subparsers.add_parser(
-        "render",
-        help="render a camera's colour image of a scene to PNG",
-        description="Build the station of a scenario (YAML, or an instance JSON whose truth "
-        "places the pieces; default: the ten-piece scenario) and write what a camera sees "
-        "(default: the Kinect), both arms in a named pose (default: present), as a PNG.",
-    )
-    _add_arguments(p)
-    return p
-
-
-def _add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("scenario", nargs="?", type=Path, default=None, help="scenario YAML or JSON")
-    p.add_argument("-o", "--output", type=Path, required=True, help="PNG file to write")
-    p.add_argument(
-        "--pose",
-        choices=POSES,
-        default="present",
-        help="arm configuration: present (default; the picker reaches towards the sphere "
-        "the catcher holds in the insertion region, every piece still in view) or neutral "
-        "(the start pose, no arm in the Kinect's view)",
-    )
-    p.add_argument(
-        "--camera",
-        choices=CAMERAS,
-        default="kinect",
-        help="kinect (default; the robot's camera above the table) or overview (a virtual "
-        f"camera at {OVERVIEW_EYE_W} that sees the whole scene)",
-    )
-
-
-def run_render(args: argparse.Namespace) -> int:
-    from tamp.sim.scenario import scenario_from_path
-
-    images = render_scenario(scenario_from_path(args.scenario), args.pose, args.camera)
-    write_png(images.rgb, args.output)
-    h, w = images.rgb.shape[:2]
-    print(f"wrote {args.output} ({w}x{h}, camera {args.camera}, pose {args.pose})")
-    return 0
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m tamp.sim.render``: the same as ``tamp render``."""
-    p = argparse.ArgumentParser(prog="tamp render", description="Render the camera image.")
-    _add_arguments(p)
-    args = p.parse_args(argv)
-    try:
-        return run_render(args)
-    except TampError as e:
-        print(f"tamp render: error: {e}", file=sys.stderr)
-        return 2
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -27,10 +27,11 @@ from typing import Any, get_type_hints
 import yaml
 from shapely.geometry import Polygon
 
+from tamp.domain.instance import Instance
+from tamp.domain.scene import TABLE_TOP_Z, TABLE_X, TABLE_Y
+from tamp.domain.shapes import SHAPE_IDS, get_shape
 from tamp.errors import TampError
-from tamp.instance import Instance
-from tamp.shapes import SHAPE_IDS, get_shape
-from tamp.sim.models import MODELS_DIR, TABLE_TOP_Z, TABLE_X, TABLE_Y
+from tamp.sim.models import MODELS_DIR
 
 DEFAULT_SCENARIO = MODELS_DIR / "scenarios" / "default.yaml"
 _NAME_RE = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
@@ -150,7 +151,7 @@ def scenario_from_path(path: Path | None) -> Scenario:
     if path is None:
         return default_scenario()
     if path.suffix == ".json":
-        from tamp.instance import load
+        from tamp.domain.instance import load
 
         try:
             return scenario_from_instance(load(path))
@@ -184,7 +185,7 @@ def _pieces_from_instance(instance: Instance, source: str | None) -> tuple[Piece
 
 
 def _pieces_from_instance_file(value: Any, base: Path, source: str | None) -> Any:
-    from tamp.instance import load
+    from tamp.domain.instance import load
 
     if not isinstance(value, str):
         raise ScenarioError(

@@ -39,8 +39,9 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.sensors import CameraInfo, RgbdSensor
 from pydrake.visualization import AddFrameTriadIllustration
 
-from tamp.shapes import PIECE_HEIGHT
-from tamp.sim.models import MODELS_DIR, TABLE_TOP_Z, make_parser
+from tamp.domain.scene import TABLE_TOP_Z
+from tamp.domain.shapes import PIECE_HEIGHT
+from tamp.sim.models import MODELS_DIR, make_parser
 from tamp.sim.scenario import CameraParams, PiecePose, Scenario
 
 SCENE_DIRECTIVES = MODELS_DIR / "scene.dmd.yaml"

@@ -1,17 +1,15 @@
-"""``tamp view``: the station in Meshcat with joint sliders for both arms and the gripper.
+"""The station in Meshcat with joint sliders for both arms and the gripper (``tamp view``).
 
 The pieces are welded at their scenario poses, so the sliders move only the arms and the
-fingers. Runs until Ctrl-C, or for ``--duration`` seconds. pydrake is imported only when
-the command runs, so building the CLI parser stays cheap.
+fingers. Runs until stopped, or for a given duration. pydrake is imported only when
+``view`` runs.
 """
 
 from __future__ import annotations
 
-import argparse
-import sys
 import threading
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -21,39 +19,6 @@ import numpy as np
 from tamp.errors import TampError
 
 FRAME_PERIOD = 1.0 / 30.0
-
-
-def add_view_parser(
-    subparsers: argparse._SubParsersAction[argparse.ArgumentParser],
-) -> argparse.ArgumentParser:
-    p = subparsers.add_parser(
-        "view",
-        help="show the Drake scene in Meshcat with joint sliders",
-        description="Build the station of a scenario (YAML, or an instance JSON whose truth "
-        "places the pieces; default: the ten-piece scenario), serve it with Meshcat and move "
-        "both arms with sliders. Runs until Ctrl-C.",
-    )
-    _add_arguments(p)
-    return p
-
-
-def _add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("scenario", nargs="?", type=Path, default=None, help="scenario YAML or JSON")
-    p.add_argument(
-        "--host", default=None, help="interface Meshcat listens on (default localhost; '*': all)"
-    )
-    p.add_argument("--port", type=int, default=None, help="port (default: first free from 7000)")
-    p.add_argument(
-        "--duration", type=float, default=None, help="stop after S seconds (default: Ctrl-C)"
-    )
-
-
-def run_view(args: argparse.Namespace) -> int:
-    try:
-        view(args.scenario, args.host, args.port, args.duration)
-    except KeyboardInterrupt:
-        print("stopped", flush=True)
-    return 0
 
 
 def view(
@@ -104,19 +69,3 @@ def view(
     finally:
         sliders.Delete()
     return str(url)
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m tamp.sim.view``: the same as ``tamp view``."""
-    p = argparse.ArgumentParser(prog="tamp view", description="Show the scene in Meshcat.")
-    _add_arguments(p)
-    args = p.parse_args(argv)
-    try:
-        return run_view(args)
-    except TampError as e:
-        print(f"tamp view: error: {e}", file=sys.stderr)
-        return 2
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -1,6 +1,2 @@
-"""Worlds the executive acts in: the protocol and the abstract (sampled) world."""
-
-from tamp.worlds.abstract import AbstractWorld, FaultConfig
-from tamp.worlds.base import Outcome, TableObservation, World, parse_action
-
-__all__ = ["AbstractWorld", "FaultConfig", "Outcome", "TableObservation", "World", "parse_action"]
+"""Worlds the executive acts in: ``base`` (the World protocol) and ``abstract`` (a sampled
+world, cheap enough for Monte Carlo evaluation); a Drake world comes next."""

@@ -20,15 +20,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from tamp.belief import wrap
-from tamp.encodings.actions import DomainAction
+from tamp.domain.actions import DomainAction
+from tamp.domain.instance import Instance
+from tamp.domain.observations import Outcome, TableObservation
+from tamp.domain.params import DEFAULT_NOISE
+from tamp.domain.shapes import get_shape
+from tamp.domain.similarity import noisy_similarity_row
 from tamp.errors import TampError
-from tamp.generate import DEFAULT_NOISE
-from tamp.instance import Instance
-from tamp.shapes import get_shape
-from tamp.similarity import noisy_similarity_row
-from tamp.worlds.base import Outcome, TableObservation
 
-_DECIMALS = 6  # as tamp.generate rounds similarities
+_DECIMALS = 6  # as tamp.domain.generate rounds similarities
 
 
 @dataclass(frozen=True)

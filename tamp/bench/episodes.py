@@ -1,0 +1,448 @@
+"""Monte Carlo evaluation: many seeded episodes in the abstract world, a report, plots.
+
+An episode is fully described by an ``EpisodeSpec`` (plain data, so it pickles to any
+worker); its instance comes from ``tamp.domain.generate`` with the episode's seed, and its
+world's random streams from the same seed, so a run is reproducible and two settings
+(e.g. feedback_guess ml and any) meet the same tables and users.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+import statistics
+import time
+from collections import Counter
+from collections.abc import Iterable, Sequence
+from dataclasses import asdict, dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from tamp.belief.state import without_pieces
+from tamp.bench.executors import map_values
+from tamp.domain.generate import generate
+from tamp.domain.instance import COLOURS, Instance
+from tamp.domain.params import FeedbackGuess, Params
+from tamp.executive.events import Episode, EpisodeSummary
+from tamp.executive.loop import ExecutiveConfig, run_episode
+from tamp.planners.registry import get_planner
+from tamp.worlds.abstract import AbstractWorld, FaultConfig
+
+
+@dataclass(frozen=True)
+class EpisodeSpec:
+    """One episode to run. ``one_per_colour`` keeps one random piece of each colour."""
+
+    pieces: int
+    seed: int
+    planner: str = "fast-downward"
+    encoding: str = "classical"
+    faults: FaultConfig = field(default_factory=FaultConfig)
+    feedback_guess: FeedbackGuess = "ml"
+    params: Params = field(default_factory=Params)
+    colours: tuple[str, ...] | None = None
+    one_per_colour: bool = False
+    timeout_s: float = 60.0
+    max_replans: int = 20
+    experiment: str = ""
+
+
+@dataclass(frozen=True)
+class EpisodeRecord:
+    """An episode's spec and summary; ``log`` keeps the full event log of a failed one."""
+
+    spec: EpisodeSpec
+    summary: EpisodeSummary
+    log: dict[str, Any] | None = None
+
+    @property
+    def group(self) -> tuple[str, str, str, str, str]:
+        s = self.spec
+        return (s.experiment, s.planner, s.encoding, s.faults.label, s.feedback_guess)
+
+    def to_json(self) -> dict[str, Any]:
+        return {"spec": asdict(self.spec), "summary": asdict(self.summary)}
+
+
+def default_encoding(planner: str) -> str:
+    """The classical encoding where the planner takes it, else the HTN."""
+    return "classical" if "classical" in get_planner(planner).encodings else "htn"
+
+
+def make_instance(spec: EpisodeSpec) -> Instance:
+    """The truth-bearing instance of an episode."""
+    params = replace(spec.params, feedback_guess=spec.feedback_guess)
+    noise = spec.faults.perception_noise
+    if not spec.one_per_colour:
+        return generate(spec.pieces, spec.seed, spec.colours, noise, params)
+    colours = spec.colours or COLOURS
+    full = generate(10, spec.seed, colours, noise, params, name=f"one-per-colour-s{spec.seed}")
+    assert full.truth is not None
+    rng = np.random.default_rng([spec.seed, 2])
+    keep = {str(rng.choice([b.id for b in full.blobs if b.colour == c])) for c in colours}
+    drop = [(t.blob, t.shape) for t in full.truth.blobs if t.blob not in keep]
+    return without_pieces(full, drop)
+
+
+def run_spec(spec: EpisodeSpec) -> EpisodeRecord:
+    """Run one episode; an unexpected error is a failed episode, not a crashed evaluation."""
+    inst = make_instance(spec)
+    config = ExecutiveConfig(
+        planner=spec.planner,
+        encoding=spec.encoding,
+        timeout_s=spec.timeout_s,
+        max_replans=spec.max_replans,
+    )
+    start = time.perf_counter()
+    try:
+        episode = run_episode(inst, AbstractWorld(inst, spec.seed, spec.faults), config)
+    except Exception as e:  # keep the other episodes; the record says what went wrong
+        episode = _crashed(inst, spec, f"{type(e).__name__}: {e}", time.perf_counter() - start)
+    log = None if episode.summary.success else episode.to_json()
+    return EpisodeRecord(spec, episode.summary, log)
+
+
+def _crashed(inst: Instance, spec: EpisodeSpec, why: str, wall: float) -> Episode:
+    summary = EpisodeSummary(
+        instance=inst.name,
+        pieces=inst.n,
+        planner=spec.planner,
+        encoding=spec.encoding,
+        success=False,
+        failure=f"error: {why[:300]}",
+        executed_cost=math.nan,
+        first_plan_cost=None,
+        plans=0,
+        replans=0,
+        questions=0,
+        actions=0,
+        table_observations=0,
+        shows=0,
+        grasp_failures=0,
+        insert_failures=0,
+        wrong_answers=0,
+        rotation_misses=0,
+        planning_time_s=0.0,
+        wall_time_s=wall,
+    )
+    return Episode(summary)
+
+
+def _run_indexed(job: tuple[int, EpisodeSpec]) -> tuple[int, EpisodeRecord]:
+    return job[0], run_spec(job[1])
+
+
+def evaluate(
+    specs: Sequence[EpisodeSpec],
+    jobs: int = 1,
+    scheduler: str | None = None,
+    progress: bool = True,
+) -> list[EpisodeRecord]:
+    """Run every spec (in parallel when asked); records come back in the specs' order."""
+    desc = "episodes" if progress else None
+    done = dict(map_values(_run_indexed, list(enumerate(specs)), jobs, scheduler, desc))
+    return [done[i] for i in range(len(specs))]
+
+
+# ----------------------------------------------------------------------------- statistics
+
+
+@dataclass(frozen=True)
+class GroupStats:
+    """Aggregates of one (experiment, planner, encoding, faults, feedback_guess) group.
+
+    Costs average the successful episodes only (a failed episode's cost is partial).
+    """
+
+    experiment: str
+    planner: str
+    encoding: str
+    faults: str
+    feedback_guess: str
+    episodes: int
+    successes: int
+    mean_cost: float
+    std_cost: float
+    mean_replans: float
+    mean_questions: float
+    mean_table_observations: float
+    mean_planning_s: float
+    mean_wall_s: float
+    grasp_failures: int
+    insert_failures: int
+    wrong_answers: int
+    rotation_misses: int
+    inserts: int
+    replan_reasons: tuple[tuple[str, int], ...]
+
+    @property
+    def success_rate(self) -> float:
+        return self.successes / self.episodes if self.episodes else math.nan
+
+
+def _mean(xs: Iterable[float]) -> float:
+    values = list(xs)
+    return statistics.fmean(values) if values else math.nan
+
+
+def summarise(records: Sequence[EpisodeRecord]) -> list[GroupStats]:
+    groups: dict[tuple[str, str, str, str, str], list[EpisodeSummary]] = {}
+    for r in records:
+        groups.setdefault(r.group, []).append(r.summary)
+    out = []
+    for (experiment, planner, encoding, faults, guess), runs in groups.items():
+        ok = [s for s in runs if s.success]
+        costs = [s.executed_cost for s in ok]
+        out.append(
+            GroupStats(
+                experiment=experiment,
+                planner=planner,
+                encoding=encoding,
+                faults=faults,
+                feedback_guess=guess,
+                episodes=len(runs),
+                successes=len(ok),
+                mean_cost=_mean(costs),
+                std_cost=statistics.stdev(costs) if len(costs) > 1 else math.nan,
+                mean_replans=_mean(s.replans for s in runs),
+                mean_questions=_mean(s.questions for s in runs),
+                mean_table_observations=_mean(s.table_observations for s in runs),
+                mean_planning_s=_mean(s.planning_time_s for s in runs),
+                mean_wall_s=_mean(s.wall_time_s for s in runs),
+                grasp_failures=sum(s.grasp_failures for s in runs),
+                insert_failures=sum(s.insert_failures for s in runs),
+                wrong_answers=sum(s.wrong_answers for s in runs),
+                rotation_misses=sum(s.rotation_misses for s in runs),
+                inserts=sum(s.pieces for s in ok),
+                replan_reasons=tuple(
+                    sorted(sum((Counter(dict(s.replan_reasons)) for s in runs), Counter()).items())
+                ),
+            )
+        )
+    return out
+
+
+@dataclass(frozen=True)
+class GuessComparison:
+    """feedback_guess ml against any on the seeds both solved, within one setting."""
+
+    experiment: str
+    planner: str
+    faults: str
+    seeds: int
+    both_succeeded: int
+    success_ml: float
+    success_any: float
+    cost_ml: float
+    cost_any: float
+    questions_ml: float
+    questions_any: float
+    replans_ml: float
+    replans_any: float
+
+
+def compare_guesses(records: Sequence[EpisodeRecord]) -> list[GuessComparison]:
+    by: dict[tuple[str, str, str], dict[str, dict[int, EpisodeSummary]]] = {}
+    for r in records:
+        key = (r.spec.experiment, f"{r.spec.planner} ({r.spec.encoding})", r.spec.faults.label)
+        by.setdefault(key, {}).setdefault(r.spec.feedback_guess, {})[r.spec.seed] = r.summary
+    out = []
+    for (experiment, planner, faults), guesses in by.items():
+        ml, anyg = guesses.get("ml"), guesses.get("any")
+        if not ml or not anyg:
+            continue
+        seeds = sorted(set(ml) & set(anyg))
+        both = [s for s in seeds if ml[s].success and anyg[s].success]
+        out.append(
+            GuessComparison(
+                experiment=experiment,
+                planner=planner,
+                faults=faults,
+                seeds=len(seeds),
+                both_succeeded=len(both),
+                success_ml=_mean(float(ml[s].success) for s in seeds),
+                success_any=_mean(float(anyg[s].success) for s in seeds),
+                cost_ml=_mean(ml[s].executed_cost for s in both),
+                cost_any=_mean(anyg[s].executed_cost for s in both),
+                questions_ml=_mean(ml[s].questions for s in seeds),
+                questions_any=_mean(anyg[s].questions for s in seeds),
+                replans_ml=_mean(ml[s].replans for s in seeds),
+                replans_any=_mean(anyg[s].replans for s in seeds),
+            )
+        )
+    return out
+
+
+# ----------------------------------------------------------------------------- report
+
+
+def _f(x: float, digits: int = 2) -> str:
+    return "-" if x is None or math.isnan(x) else f"{x:.{digits}f}"
+
+
+def _setting(g: GroupStats) -> str:
+    return f"{g.planner} ({g.encoding})"
+
+
+def stats_table(stats: Sequence[GroupStats], with_experiment: bool = False) -> str:
+    """The Markdown table of a list of group statistics."""
+    head = ["planner", "faults", "guess", "episodes", "success", "mean cost (sd)", "replans",
+            "questions", "table obs", "planning s", "wall s", "grasp fail", "insert fail",
+            "wrong answers", "rotation > alpha", "replan reasons"]  # fmt: skip
+    if with_experiment:
+        head.insert(0, "experiment")
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for g in stats:
+        miss = f"{g.rotation_misses}/{g.inserts}" if g.inserts else "-"
+        row = [_setting(g), g.faults, g.feedback_guess, str(g.episodes),
+               f"{100 * g.success_rate:.1f}%", f"{_f(g.mean_cost)} ({_f(g.std_cost)})",
+               _f(g.mean_replans), _f(g.mean_questions), _f(g.mean_table_observations, 1),
+               _f(g.mean_planning_s), _f(g.mean_wall_s), str(g.grasp_failures),
+               str(g.insert_failures), str(g.wrong_answers), miss,
+               ", ".join(f"{k} {n}" for k, n in g.replan_reasons) or "-"]  # fmt: skip
+        if with_experiment:
+            row.insert(0, g.experiment)
+        lines.append("| " + " | ".join(row) + " |")
+    return "\n".join(lines)
+
+
+def guess_table(rows: Sequence[GuessComparison]) -> str:
+    head = ["planner", "faults", "seeds", "both solved", "success ml / any",
+            "cost ml / any (both solved)", "questions ml / any", "replans ml / any"]  # fmt: skip
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for c in rows:
+        lines.append(
+            f"| {c.planner} | {c.faults} | {c.seeds} | {c.both_succeeded} | "
+            f"{100 * c.success_ml:.1f}% / {100 * c.success_any:.1f}% | "
+            f"{_f(c.cost_ml)} / {_f(c.cost_any)} | {_f(c.questions_ml)} / "
+            f"{_f(c.questions_any)} | {_f(c.replans_ml)} / {_f(c.replans_any)} |"
+        )
+    return "\n".join(lines)
+
+
+def failures_section(records: Sequence[EpisodeRecord], limit: int = 10) -> str:
+    failed = [r for r in records if not r.summary.success]
+    if not failed:
+        return "No episode failed."
+    lines = [f"{len(failed)} episode(s) failed; the first {min(limit, len(failed))}:", ""]
+    for r in failed[:limit]:
+        lines.append(f"- {r.summary.instance} ({r.spec.planner}, {r.spec.faults.label}, "
+                     f"guess {r.spec.feedback_guess}): {r.summary.failure}")  # fmt: skip
+    return "\n".join(lines)
+
+
+def write_report(
+    records: Sequence[EpisodeRecord],
+    outdir: str | Path,
+    title: str = "Evaluation",
+    wall_time_s: float | None = None,
+    command: str | None = None,
+) -> list[Path]:
+    """Write report.md, episodes.jsonl and the plots into ``outdir``; return their paths."""
+    out = Path(outdir)
+    out.mkdir(parents=True, exist_ok=True)
+    jsonl = out / "episodes.jsonl"
+    jsonl.write_text("".join(json.dumps(r.to_json()) + "\n" for r in records))
+    plots = write_plots(records, out)
+    failed = [r for r in records if r.log is not None]
+    if failed:  # each failed episode's full log, to reproduce and debug it
+        (out / "failed").mkdir(exist_ok=True)
+        for r in failed:
+            s = r.spec
+            setting = f"{s.experiment} {s.faults.label} {s.feedback_guess}".lower()
+            slug = re.sub(r"[^a-z0-9.]+", "-", setting).strip("-")
+            name = f"{r.summary.instance}-{s.planner}-{slug}"
+            (out / "failed" / f"{name}.json").write_text(json.dumps(r.log, indent=1) + "\n")
+    report = out / "report.md"
+    report.write_text(render_report(records, title, wall_time_s, command, plots))
+    return [report, jsonl, *plots]
+
+
+def render_report(
+    records: Sequence[EpisodeRecord],
+    title: str,
+    wall_time_s: float | None = None,
+    command: str | None = None,
+    plots: Sequence[Path] = (),
+) -> str:
+    stats = summarise(records)
+    experiments = {g.experiment for g in stats}
+    parts = [f"# {title}", ""]
+    if command:
+        parts += [f"Command: `{command}`", ""]
+    pieces = sorted({r.summary.pieces for r in records})
+    seeds = sorted({r.spec.seed for r in records})
+    seed_range = f"{seeds[0]}..{seeds[-1]}" if seeds else "-"
+    parts.append(
+        f"{len(records)} episodes in the abstract world; pieces {pieces}; seeds {seed_range}."
+    )
+    if wall_time_s is not None:
+        parts.append(f"Wall time of the whole run: {wall_time_s:.1f} s.")
+    parts += [
+        "",
+        "Success: every piece inserted within the replanning budget. Cost: the executed "
+        "cost (spec formulas at execution time, failed actions included), over successful "
+        "episodes. Planning s: summed planner wall time per episode. Rotation > alpha: "
+        "insertions whose fused rotation estimate was off by more than alpha (the world "
+        "does not fail them; eps_rot <= eps_max bounds this rate).",
+        "",
+        stats_table(stats, with_experiment=len(experiments) > 1 or "" not in experiments),
+        "",
+    ]
+    guesses = compare_guesses(records)
+    if guesses:
+        parts += ["## feedback_guess ml versus any (same seeds)", "", guess_table(guesses), ""]
+    parts += ["## Failures", "", failures_section(records), ""]
+    if any(r.log is not None for r in records):
+        parts += ["The event log of each failed episode is in `failed/`.", ""]
+    if plots:
+        parts += ["## Plots", ""] + [f"![{p.stem}]({p.name})" for p in plots] + [""]
+    return "\n".join(parts)
+
+
+def write_plots(records: Sequence[EpisodeRecord], outdir: Path) -> list[Path]:
+    """summary.png: success, cost, replans and questions per group (Agg backend).
+
+    One row per group, labelled by what varies between the groups.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    stats = summarise(records)
+    if not stats:
+        return []
+    parts = [(g.experiment, _setting(g), g.faults, f"guess {g.feedback_guess}") for g in stats]
+    varying = [i for i in range(4) if len({p[i] for p in parts}) > 1] or [1]
+    labels = [", ".join(p[i] for i in varying) for p in parts]
+    groups: dict[tuple[str, str, str, str, str], list[EpisodeSummary]] = {}
+    for r in records:
+        groups.setdefault(r.group, []).append(r.summary)
+    runs = list(groups.values())
+    y = np.arange(len(stats))[::-1]  # the first group on top
+    fig, axes = plt.subplots(
+        1, 4, figsize=(18, 1.2 + 0.32 * len(stats)), sharey=True, constrained_layout=True
+    )
+    axes[0].barh(y, [100 * g.success_rate for g in stats], color="tab:green")
+    axes[0].set_xlabel("success rate (%)")
+    axes[0].set_xlim(0, 105)
+    costs = [[s.executed_cost for s in rs if s.success] or [math.nan] for rs in runs]
+    axes[1].boxplot(costs, positions=y, orientation="horizontal", widths=0.6)
+    axes[1].set_xlabel("executed cost (successes)")
+    for ax, key, name in ((axes[2], "replans", "replans"), (axes[3], "questions", "questions")):
+        values = [[getattr(s, key) for s in rs] for rs in runs]
+        sem = [float(np.std(v)) / math.sqrt(len(v)) for v in values]
+        ax.barh(y, [_mean(v) for v in values], xerr=sem, capsize=2)
+        ax.set_xlabel(f"{name} / episode (mean, s.e.)")
+        ax.set_xlim(left=0)
+    axes[0].set_yticks(y, labels, fontsize=8)
+    for ax in axes:
+        ax.grid(axis="x", alpha=0.3)
+    path = outdir / "summary.png"
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return [path]

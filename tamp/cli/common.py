@@ -1,0 +1,105 @@
+"""What every ``tamp`` command shares: exit codes, the error wrapper, common options.
+
+Exit codes: 0 the work is done; 1 the work failed (no plan, a failed episode, runs that
+could not execute); 2 bad input or usage (argparse's own code, and every ``TampError``:
+one line naming the file, field and value); 130 interrupted by Ctrl-C.
+
+Option helpers import nothing heavy, so ``tamp --help`` stays fast: default values come
+from the light modules (``tamp.domain.params``, ``tamp.domain.shapes``,
+``tamp.planners.registry``), and each command imports its machinery when it runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Callable
+from typing import Any
+
+from tamp.errors import TampError
+
+EXIT_OK = 0
+EXIT_FAILED = 1
+EXIT_BAD_INPUT = 2
+EXIT_INTERRUPTED = 130
+
+Command = Callable[[argparse.Namespace], int]
+SubParsers = Any  # argparse._SubParsersAction, private in typeshed
+
+
+def run_guarded(name: str, command: Command, args: argparse.Namespace) -> int:
+    """Run one command: a ``TampError`` is one line on stderr and exit 2, Ctrl-C exit 130."""
+    try:
+        return int(command(args))
+    except TampError as e:
+        print(f"tamp {name}: error: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print(f"tamp {name}: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+def words(text: str) -> list[str]:
+    """A comma-separated list of names."""
+    return [x.strip() for x in text.split(",") if x.strip()]
+
+
+def floats(text: str) -> list[float]:
+    """A comma-separated list of numbers."""
+    try:
+        values = [float(x) for x in text.split(",") if x.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected comma-separated numbers, got {text!r}"
+        ) from None
+    if not values:
+        raise argparse.ArgumentTypeError("expected at least one number")
+    return values
+
+
+def add_colours(p: argparse.ArgumentParser) -> None:
+    from tamp.domain.shapes import COLOURS
+
+    p.add_argument(
+        "--colours", type=words, default=None,
+        help=f"comma-separated colours to draw shapes from (of {','.join(COLOURS)}; default all)",
+    )  # fmt: skip
+
+
+def add_noise(p: argparse.ArgumentParser, help_text: str) -> None:
+    from tamp.domain.params import DEFAULT_NOISE
+
+    p.add_argument(
+        "--noise", type=float, default=DEFAULT_NOISE, help=f"{help_text} (default {DEFAULT_NOISE})"
+    )
+
+
+def add_planner(p: argparse.ArgumentParser, default: str | None) -> None:
+    """``--planner NAME``, required when there is no default."""
+    from tamp.planners.registry import PLANNERS
+
+    names = ", ".join(PLANNERS)
+    if default is None:
+        p.add_argument(
+            "--planner", required=True, choices=list(PLANNERS), metavar="NAME",
+            help="planner name: " + names,
+        )  # fmt: skip
+    else:
+        p.add_argument(
+            "--planner", default=default, choices=list(PLANNERS), metavar="NAME",
+            help=f"planner name (default {default}): {names}",
+        )  # fmt: skip
+
+
+def add_timeout(p: argparse.ArgumentParser, what: str = "seconds") -> None:
+    p.add_argument("--timeout", type=float, default=60.0, help=f"{what} (default 60)")
+
+
+def add_executors(p: argparse.ArgumentParser) -> None:
+    """``--jobs`` and ``--scheduler``: where the runs execute."""
+    p.add_argument("--jobs", type=int, default=1, help="parallel local workers (default 1)")
+    p.add_argument(
+        "--scheduler", default=None,
+        help="tcp://HOST:PORT of a Dask scheduler to run on instead of local workers "
+        "(start its workers with --nthreads 1)",
+    )  # fmt: skip

@@ -1,0 +1,232 @@
+"""``tamp run`` (one episode) and ``tamp evaluate`` (many seeded episodes)."""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import shlex
+import sys
+import time
+from pathlib import Path
+
+from tamp.cli.common import (
+    EXIT_FAILED,
+    EXIT_OK,
+    SubParsers,
+    add_colours,
+    add_executors,
+    add_noise,
+    add_planner,
+    floats,
+    words,
+)
+from tamp.errors import TampError
+
+
+def _add_common(p: argparse.ArgumentParser, many: bool) -> None:
+    """Options shared by run and evaluate; ``many``: rates take comma-separated lists."""
+    add_colours(p)
+    add_noise(p, "std of the perception noise on similarities, at generation and at every show")
+    kind = floats if many else float
+    plural = " (comma-separated list: one setting each)" if many else ""
+    p.add_argument(
+        "--wrong-answer-rate", type=kind, default=[0.0] if many else 0.0,
+        help=f"chance the user names a wrong shape of the blob's colour{plural} (default 0)",
+    )  # fmt: skip
+    p.add_argument(
+        "--grasp-failure-rate", type=kind, default=[0.0] if many else 0.0,
+        help=f"chance a pick misses the piece{plural} (default 0)",
+    )  # fmt: skip
+    p.add_argument(
+        "--poor-grasp-rate", type=kind, default=[0.0] if many else 0.0,
+        help=f"chance a pick holds the piece poorly, scaling its show similarities by "
+        f"0.5-0.8{plural} (default 0)",
+    )  # fmt: skip
+    p.add_argument(
+        "--timeout", type=float, default=60.0, help="seconds per planning call (default 60)"
+    )
+    p.add_argument(
+        "--max-replans", type=int, default=20,
+        help="replanning budget; the episode fails past it (default 20)",
+    )  # fmt: skip
+
+
+def add_parsers(sub: SubParsers) -> None:
+    add_run_parser(sub)
+    add_evaluate_parser(sub)
+
+
+def add_run_parser(subparsers: SubParsers) -> argparse.ArgumentParser:
+    from tamp.planners.registry import ENCODINGS
+
+    r: argparse.ArgumentParser = subparsers.add_parser(
+        "run",
+        help="run one episode of interleaved planning and execution",
+        description="Plan from the belief, execute action by action in a world, update the "
+        "belief from what it observes and replan on any failure or surprise (thesis "
+        "Algorithms 2 and 3). Prints the timeline and a summary. Exit code 0: every piece "
+        "inserted; 1: the episode failed; 2: bad input.",
+    )
+    r.add_argument(
+        "--world", choices=("abstract",), default="abstract",
+        help="abstract: samples the spec's stochastic model from the instance's truth "
+        "(default abstract)",
+    )  # fmt: skip
+    r.add_argument(
+        "--instance", type=Path, default=None,
+        help="a truth-bearing instance JSON to run instead of generating one",
+    )  # fmt: skip
+    r.add_argument(
+        "--pieces", type=int, default=None, help="generate an instance of N pieces (1..10)"
+    )
+    r.add_argument(
+        "--seed", type=int, default=0,
+        help="seeds the generated instance and the world's randomness (default 0)",
+    )  # fmt: skip
+    add_planner(r, default="fast-downward")
+    r.add_argument(
+        "--encoding", choices=ENCODINGS, default=None,
+        help="classical or htn (default: classical where the planner takes it, else htn)",
+    )  # fmt: skip
+    r.add_argument(
+        "--feedback-guess", choices=("ml", "any"), default=None,
+        help="which answer the planner assumes the user gives (default: the instance's, ml)",
+    )  # fmt: skip
+    _add_common(r, many=False)
+    r.add_argument("--log", type=Path, default=None, help="write the event log to this JSON file")
+    r.add_argument("--quiet", action="store_true", help="print the summary only")
+    r.set_defaults(run=run_run)
+    return r
+
+
+def run_run(args: argparse.Namespace) -> int:
+    from dataclasses import replace
+
+    from tamp.bench.episodes import default_encoding
+    from tamp.domain.generate import generate
+    from tamp.domain.instance import load
+    from tamp.executive.loop import ExecutiveConfig, run_episode
+    from tamp.executive.timeline import format_summary, format_timeline
+    from tamp.worlds.abstract import AbstractWorld, FaultConfig
+
+    if (args.instance is None) == (args.pieces is None):
+        raise TampError("give exactly one of --pieces N and --instance FILE")
+    if args.instance is not None:
+        inst = load(args.instance)
+    else:
+        inst = generate(args.pieces, args.seed, args.colours, args.noise)
+    if args.feedback_guess:
+        inst = inst.replace(params=replace(inst.params, feedback_guess=args.feedback_guess))
+    faults = FaultConfig(
+        perception_noise=args.noise,
+        wrong_answer_rate=args.wrong_answer_rate,
+        grasp_failure_rate=args.grasp_failure_rate,
+        poor_grasp_rate=args.poor_grasp_rate,
+    )
+    encoding = args.encoding or default_encoding(args.planner)
+    config = ExecutiveConfig(
+        planner=args.planner,
+        encoding=encoding,
+        timeout_s=args.timeout,
+        max_replans=args.max_replans,
+    )
+    episode = run_episode(inst, AbstractWorld(inst, args.seed, faults), config)
+    if not args.quiet:
+        print(format_timeline(episode))
+        print()
+    print(format_summary(episode.summary))
+    if args.log is not None:
+        episode.write(args.log)
+        print(f"wrote {args.log}")
+    return EXIT_OK if episode.summary.success else EXIT_FAILED
+
+
+def add_evaluate_parser(subparsers: SubParsers) -> argparse.ArgumentParser:
+    e: argparse.ArgumentParser = subparsers.add_parser(
+        "evaluate",
+        help="Monte Carlo evaluation of the executive over many seeded episodes",
+        description="Run seeded episodes in the abstract world for every planner, fault "
+        "setting and feedback guess (the cartesian product of the lists given), in "
+        "parallel, and write report.md (Markdown tables), summary.png and episodes.jsonl "
+        "into OUTDIR. Episode seeds are SEED..SEED+E-1, the same for every setting.",
+    )
+    e.add_argument("--pieces", type=int, required=True, help="pieces per episode (1..10)")
+    e.add_argument("--episodes", type=int, default=20, help="episodes per setting (default 20)")
+    e.add_argument("--seed", type=int, default=0, help="first episode seed (default 0)")
+    e.add_argument(
+        "--one-per-colour", action="store_true",
+        help="keep one random piece of each colour (--pieces is then ignored)",
+    )  # fmt: skip
+    e.add_argument(
+        "--planners", type=words, default=["fast-downward"],
+        help="comma-separated planners, each NAME or NAME:ENCODING (default fast-downward)",
+    )  # fmt: skip
+    e.add_argument(
+        "--feedback-guess", type=words, default=["ml"],
+        help="comma-separated feedback guesses to compare, of ml,any (default ml)",
+    )  # fmt: skip
+    _add_common(e, many=True)
+    add_executors(e)
+    e.add_argument("--title", default=None, help="report title (default: derived)")
+    e.add_argument("-o", "--output", type=Path, required=True, help="output directory")
+    e.set_defaults(run=run_evaluate)
+    return e
+
+
+def run_evaluate(args: argparse.Namespace) -> int:
+    from tamp.bench.episodes import (
+        EpisodeSpec,
+        default_encoding,
+        evaluate,
+        stats_table,
+        summarise,
+        write_report,
+    )
+    from tamp.planners.registry import get_planner
+    from tamp.worlds.abstract import FaultConfig
+
+    if args.episodes < 1:
+        raise TampError(f"--episodes must be at least 1, got {args.episodes}")
+    planners = []
+    for item in args.planners:
+        name, _, encoding = item.partition(":")
+        get_planner(name).check(encoding or default_encoding(name))
+        planners.append((name, encoding or default_encoding(name)))
+    for guess in args.feedback_guess:
+        if guess not in ("ml", "any"):
+            raise TampError(f"--feedback-guess: expected ml or any, got {guess!r}")
+    faults = [
+        FaultConfig(args.noise, w, g, p)
+        for w, g, p in itertools.product(
+            args.wrong_answer_rate, args.grasp_failure_rate, args.poor_grasp_rate
+        )
+    ]
+    specs = [
+        EpisodeSpec(
+            pieces=args.pieces,
+            seed=seed,
+            planner=name,
+            encoding=encoding,
+            faults=f,
+            feedback_guess=guess,
+            colours=tuple(args.colours) if args.colours else None,
+            one_per_colour=args.one_per_colour,
+            timeout_s=args.timeout,
+            max_replans=args.max_replans,
+        )
+        for (name, encoding), f, guess in itertools.product(planners, faults, args.feedback_guess)
+        for seed in range(args.seed, args.seed + args.episodes)
+    ]
+    start = time.perf_counter()
+    records = evaluate(specs, args.jobs, args.scheduler)
+    wall = time.perf_counter() - start
+    what = "one piece per colour" if args.one_per_colour else f"{args.pieces} pieces"
+    title = args.title or f"Evaluation: {what}, {args.episodes} episodes per setting"
+    from_cli = bool(sys.argv) and Path(sys.argv[0]).name == "tamp"
+    command = "tamp " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if from_cli else None
+    paths = write_report(records, args.output, title, wall, command)
+    print(stats_table(summarise(records)))
+    print(f"\n{len(records)} episodes in {wall:.1f} s")
+    for path in paths:
+        print(f"wrote {path}")
+    return EXIT_OK  # failed episodes are results, reported above

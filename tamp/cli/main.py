@@ -1,0 +1,33 @@
+"""The ``tamp`` command: the top-level parser and ``main``.
+
+Each command lives in a module of this package that adds its parser and names the
+function that runs it; ``main`` runs that function inside ``common.run_guarded`` (one set of
+exit codes, one error format). Building the parser imports no planner and no Drake.
+"""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Sequence
+
+from tamp.cli import compare, episodes, planning, scene
+from tamp.cli.common import run_guarded
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="tamp",
+        description="Belief-space task planning for a two-arm shape sorter.",
+        epilog="Run 'tamp COMMAND --help' for the options of each command.",
+    )
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    planning.add_parsers(sub)
+    scene.add_parsers(sub)
+    episodes.add_parsers(sub)
+    compare.add_parsers(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    return run_guarded(args.command, args.run, args)

@@ -1,0 +1,79 @@
+"""``tamp view`` (the Drake scene in Meshcat) and ``tamp render`` (a camera image as PNG).
+
+pydrake and OpenCV are imported only when a command runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from tamp.cli.common import EXIT_OK, SubParsers
+
+
+def add_parsers(sub: SubParsers) -> None:
+    from tamp.sim.render import CAMERAS, OVERVIEW_EYE_W, POSES
+
+    v = sub.add_parser(
+        "view",
+        help="show the Drake scene in Meshcat with joint sliders",
+        description="Build the station of a scenario (YAML, or an instance JSON whose truth "
+        "places the pieces; default: the ten-piece scenario), serve it with Meshcat and move "
+        "both arms with sliders. Runs until Ctrl-C.",
+    )
+    v.add_argument("scenario", nargs="?", type=Path, default=None, help="scenario YAML or JSON")
+    v.add_argument(
+        "--host", default=None, help="interface Meshcat listens on (default localhost; '*': all)"
+    )
+    v.add_argument("--port", type=int, default=None, help="port (default: first free from 7000)")
+    v.add_argument(
+        "--duration", type=float, default=None, help="stop after S seconds (default: Ctrl-C)"
+    )
+    v.set_defaults(run=run_view)
+
+    r = sub.add_parser(
+        "render",
+        help="render a camera's colour image of a scene to PNG",
+        description="Build the station of a scenario (YAML, or an instance JSON whose truth "
+        "places the pieces; default: the ten-piece scenario) and write what a camera sees "
+        "(default: the Kinect), both arms in a named pose (default: present), as a PNG.",
+    )
+    r.add_argument("scenario", nargs="?", type=Path, default=None, help="scenario YAML or JSON")
+    r.add_argument("-o", "--output", type=Path, required=True, help="PNG file to write")
+    r.add_argument(
+        "--pose",
+        choices=POSES,
+        default="present",
+        help="arm configuration: present (default; the picker reaches towards the sphere "
+        "the catcher holds in the insertion region, every piece still in view) or neutral "
+        "(the start pose, no arm in the Kinect's view)",
+    )
+    r.add_argument(
+        "--camera",
+        choices=CAMERAS,
+        default="kinect",
+        help="kinect (default; the robot's camera above the table) or overview (a virtual "
+        f"camera at {OVERVIEW_EYE_W} that sees the whole scene)",
+    )
+    r.set_defaults(run=run_render)
+
+
+def run_view(args: argparse.Namespace) -> int:
+    from tamp.sim.view import view
+
+    try:
+        view(args.scenario, args.host, args.port, args.duration)
+    except KeyboardInterrupt:  # the normal way to stop the viewer
+        print("stopped", flush=True)
+    return EXIT_OK
+
+
+def run_render(args: argparse.Namespace) -> int:
+    from tamp.sim.render import render_scenario, write_png
+    from tamp.sim.scenario import scenario_from_path
+
+    images = render_scenario(scenario_from_path(args.scenario), args.pose, args.camera)
+    write_png(images.rgb, args.output)
+    h, w = images.rgb.shape[:2]
+    print(f"wrote {args.output} ({w}x{h}, camera {args.camera}, pose {args.pose})")
+    return EXIT_OK

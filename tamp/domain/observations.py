@@ -1,0 +1,32 @@
+"""What a world reports back: table observations and the outcome of each action."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+Point = tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class TableObservation:
+    """One look at the table: a noisy 3-D centroid (m) for every blob lying on it."""
+
+    centroids: tuple[tuple[str, Point], ...]
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """What came of one executed action.
+
+    ``success``: the action did what it should (the grasp held, the piece fitted);
+    ``table``: the observation of observe_table; ``rotation_deg`` and ``similarity``
+    (shape id -> value, the held blob's fresh row) come with show_blob; ``answer`` is
+    the user's reply to receive_feedback.
+    """
+
+    success: bool
+    table: TableObservation | None = None
+    rotation_deg: float | None = None
+    similarity: tuple[tuple[str, float], ...] = ()
+    answer: str | None = None
+    message: str = ""

@@ -1,0 +1,105 @@
+"""Write an instance's encodings as PDDL (classical) and HDDL (HTN) files."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Literal
+
+from unified_planning.io import PDDLWriter
+
+from tamp.domain.examples import EXAMPLES, example
+from tamp.domain.instance import Instance, dumps
+from tamp.encodings.classical import encode_classical
+from tamp.encodings.htn import encode_htn
+from tamp.errors import TampError
+
+
+def export(
+    inst: Instance, out_dir: str | Path, costs: Literal["integer", "real"] = "integer"
+) -> list[Path]:
+    """Write domain.pddl, problem.pddl, domain.hddl and problem.hddl into ``out_dir``.
+
+    Integer costs (scaled by 10^6) by default: Fast Downward and SymK read only those.
+    Files are written to temporary names and renamed, so a failure leaves none half-done.
+    """
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    texts = pddl_texts(inst, costs)
+    paths = []
+    for name, text in texts.items():
+        tmp = out / f".{name}.tmp"
+        tmp.write_text(text)
+        paths.append((tmp, out / name))
+    for tmp, final in paths:
+        tmp.replace(final)
+    return [final for _, final in paths]
+
+
+def pddl_texts(inst: Instance, costs: Literal["integer", "real"] = "integer") -> dict[str, str]:
+    """The four files' contents by file name."""
+    classical = PDDLWriter(encode_classical(inst, costs))
+    htn = PDDLWriter(encode_htn(inst, costs))
+    return {
+        "domain.pddl": _sorted_constants(classical.get_domain()),
+        "problem.pddl": classical.get_problem(),
+        "domain.hddl": _sorted_constants(htn.get_domain()),
+        "problem.hddl": htn.get_problem(),
+    }
+
+
+def _sorted_constants(domain: str) -> str:
+    """Sort the names on each line of ``(:constants ...)``.
+
+    UP's PDDLWriter collects constants in a set, so their order changes with Python's
+    string hashing from one process to the next; sorted, the files are reproducible.
+    """
+    lines = domain.split("\n")
+    inside = False
+    for i, line in enumerate(lines):
+        if line.strip() == "(:constants":
+            inside = True
+        elif inside and line.strip() == ")":
+            inside = False
+        elif inside and " - " in line:
+            names, typ = line.strip().rsplit(" - ", 1)
+            indent = line[: len(line) - len(line.lstrip())]
+            lines[i] = f"{indent}{' '.join(sorted(names.split()))} - {typ}"
+    return "\n".join(lines)
+
+
+def example_files(name: str) -> dict[str, str]:
+    """The committed files of one example: JSON, classical problem, HTN domain and problem.
+
+    The classical domain is the same for every instance (``domain.pddl``); the HTN
+    domain is instance-specific (its methods are unrolled per level and per piece, so
+    that it is not recursive), hence one ``NAME-domain.hddl`` per problem.
+    """
+    inst = example(name)
+    texts = pddl_texts(inst)
+    return {
+        "domain.pddl": texts["domain.pddl"],
+        f"{name}.json": dumps(inst),
+        f"{name}.pddl": texts["problem.pddl"],
+        f"{name}-domain.hddl": texts["domain.hddl"],
+        f"{name}.hddl": texts["problem.hddl"],
+    }
+
+
+def all_example_files() -> dict[str, str]:
+    out: dict[str, str] = {}
+    for name in EXAMPLES:
+        for fname, text in example_files(name).items():
+            if fname in out and out[fname] != text:
+                raise TampError(f"{fname} differs between examples")
+            out[fname] = text
+    return out
+
+
+def write_examples(out_dir: Path) -> list[Path]:
+    out_dir.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for fname, text in all_example_files().items():
+        path = out_dir / fname
+        path.write_text(text)
+        paths.append(path)
+    return paths

@@ -1,0 +1,2 @@
+"""The executive: interleaved planning and execution (``loop``), its event log (``events``)
+and the log as text (``timeline``)."""

@@ -1,0 +1,119 @@
+"""The event log of an episode: what was planned, done, observed and why it replanned."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import asdict, dataclass, field
+from enum import StrEnum
+from pathlib import Path
+from typing import Any
+
+
+class ReplanReason(StrEnum):
+    PRECONDITION = "precondition"
+    GRASP_FAILED = "grasp-failed"
+    WRONG_GUESS = "wrong-guess"
+    INCONSISTENT_ANSWER = "inconsistent-answer"
+    INSERT_FAILED = "insert-failed"
+    PLAN_EXHAUSTED = "plan-exhausted"
+
+
+@dataclass(frozen=True)
+class PlanEvent:
+    index: int
+    planner: str
+    encoding: str
+    status: str
+    cost: float | None
+    actions: tuple[str, ...]
+    wall_time_s: float
+    engine_time_s: float | None
+    message: str
+    instance: dict[str, Any] | None = None  # the instance, where no usable plan came back
+    kind: str = field(default="plan", init=False)
+
+
+@dataclass(frozen=True)
+class ActionEvent:
+    step: int
+    action: str
+    cost: float
+    kind: str = field(default="action", init=False)
+
+
+@dataclass(frozen=True)
+class ObservationEvent:
+    step: int
+    sensor: str  # "table" or "show"
+    values: dict[str, Any]
+    kind: str = field(default="observation", init=False)
+
+
+@dataclass(frozen=True)
+class OutcomeEvent:
+    step: int
+    action: str
+    success: bool
+    expected: str
+    actual: str
+    surprise: bool
+    kind: str = field(default="outcome", init=False)
+
+
+@dataclass(frozen=True)
+class ReplanEvent:
+    step: int
+    reason: ReplanReason
+    detail: str
+    kind: str = field(default="replan", init=False)
+
+
+@dataclass(frozen=True)
+class EndEvent:
+    success: bool
+    reason: str
+    kind: str = field(default="end", init=False)
+
+
+Event = PlanEvent | ActionEvent | ObservationEvent | OutcomeEvent | ReplanEvent | EndEvent
+
+
+@dataclass(frozen=True)
+class EpisodeSummary:
+    """The numbers of one episode; costs by the spec's formulas at execution time."""
+
+    instance: str
+    pieces: int
+    planner: str
+    encoding: str
+    success: bool
+    failure: str
+    executed_cost: float
+    first_plan_cost: float | None
+    plans: int
+    replans: int
+    questions: int
+    actions: int
+    table_observations: int
+    shows: int
+    grasp_failures: int
+    insert_failures: int
+    wrong_answers: int
+    rotation_misses: int
+    planning_time_s: float
+    wall_time_s: float
+    replan_reasons: tuple[tuple[str, int], ...] = ()
+
+
+@dataclass(frozen=True)
+class Episode:
+    summary: EpisodeSummary
+    events: tuple[Event, ...] = field(default_factory=tuple)
+
+    def to_json(self) -> dict[str, Any]:
+        return {"summary": asdict(self.summary), "events": [asdict(e) for e in self.events]}
+
+    def write(self, path: str | Path) -> None:
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(self.to_json(), indent=1) + "\n")

@@ -1,0 +1,289 @@
+"""Interleaved planning and execution (thesis Algorithms 2 and 3) with an event log.
+
+Plan from the live belief; then, per action: check its precondition on the live
+belief, execute it in the world, update the belief, and compare the outcome with what
+the plan assumed (the grasp held, the user confirmed the guessed shape, the piece
+fitted). Any failed precondition or surprise ends the plan and the executive replans
+from the belief it now has, until every piece is inserted or the replanning budget
+is spent.
+
+Beyond the domain's preconditions, an insertion the plan made without asking is
+refused when the blob's entropy has risen to the decision threshold (1 + zeta)/2 since
+the plan was made (the thesis forces INSERT to fail when eta >= (1 + zeta)/2). Only a
+rise since planning counts: the replanner has seen the new entropy, so a satisficing
+planner that still inserts directly is obeyed rather than replanned forever.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections import Counter
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+from tamp import belief as bq
+from tamp.belief.state import BeliefState
+from tamp.domain.actions import DomainAction, parse_action
+from tamp.domain.instance import Instance
+from tamp.domain.observations import Outcome
+from tamp.domain.shapes import get_shape
+from tamp.errors import InstanceError
+from tamp.executive.events import (
+    ActionEvent,
+    EndEvent,
+    Episode,
+    EpisodeSummary,
+    Event,
+    ObservationEvent,
+    OutcomeEvent,
+    PlanEvent,
+    ReplanEvent,
+    ReplanReason,
+)
+from tamp.planners.results import PlanResult, Status
+from tamp.planners.runner import solve
+from tamp.worlds.base import World
+
+SolveFn = Callable[[Instance, str, str, float, int | None], PlanResult]
+
+
+@dataclass(frozen=True)
+class ExecutiveConfig:
+    """Which planner plans, with what limits."""
+
+    planner: str = "fast-downward"
+    encoding: str = "classical"
+    timeout_s: float = 60.0
+    memory_mb: int | None = None
+    max_replans: int = 20
+
+
+@dataclass
+class _Tally:
+    """Mutable counters of one run (local to run_episode)."""
+
+    events: list[Event] = field(default_factory=list)
+    cost: float = 0.0
+    steps: int = 0
+    questions: int = 0
+    table: int = 0
+    shows: int = 0
+    grasp_failures: int = 0
+    insert_failures: int = 0
+    wrong_answers: int = 0
+    rotation_misses: int = 0
+    planning_s: float = 0.0
+    plans: int = 0
+    first_cost: float | None = None
+
+
+def run_episode(
+    instance: Instance,
+    world: World,
+    config: ExecutiveConfig | None = None,
+    solve_fn: SolveFn | None = None,
+) -> Episode:
+    """Run one episode on ``instance`` in ``world`` until success or failure."""
+    cfg = config or ExecutiveConfig()
+    plan_with: SolveFn = solve_fn or solve
+    start = time.perf_counter()
+    world.reset(instance)
+    belief = BeliefState.from_instance(instance)
+    t = _Tally()
+    failure = ""
+    while not belief.done:
+        if t.plans > cfg.max_replans:
+            failure = f"replanning budget of {cfg.max_replans} spent"
+            break
+        problem = belief.to_instance()
+        result = plan_with(problem, cfg.planner, cfg.encoding, cfg.timeout_s, cfg.memory_mb)
+        t.plans += 1
+        t.planning_s += result.wall_time_s
+        # A planner that ran out of time may still hand over its best validated plan.
+        usable = result.status.has_plan or (result.status is Status.TIMEOUT and bool(result.plan))
+        t.events.append(_plan_event(t.plans, result, None if usable else problem.to_dict()))
+        if not usable:
+            failure = f"planning failed ({result.status.value}): {result.message[:200]}"
+            break
+        if t.first_cost is None:
+            t.first_cost = result.cost
+        belief, replan = _execute_plan(belief, result.plan, world, t)
+        if replan is not None:
+            t.events.append(replan)
+    success = belief.done and not failure
+    reasons = Counter(e.reason.value for e in t.events if isinstance(e, ReplanEvent))
+    t.events.append(EndEvent(success, failure or "every piece inserted"))
+    summary = EpisodeSummary(
+        instance=instance.name,
+        pieces=instance.n,
+        planner=cfg.planner,
+        encoding=cfg.encoding,
+        success=success,
+        failure=failure,
+        executed_cost=t.cost,
+        first_plan_cost=t.first_cost,
+        plans=t.plans,
+        replans=max(0, t.plans - 1),
+        questions=t.questions,
+        actions=t.steps,
+        table_observations=t.table,
+        shows=t.shows,
+        grasp_failures=t.grasp_failures,
+        insert_failures=t.insert_failures,
+        wrong_answers=t.wrong_answers,
+        rotation_misses=t.rotation_misses,
+        planning_time_s=t.planning_s,
+        wall_time_s=time.perf_counter() - start,
+        replan_reasons=tuple(sorted(reasons.items())),
+    )
+    return Episode(summary, tuple(t.events))
+
+
+def _plan_event(index: int, r: PlanResult, instance: dict[str, Any] | None) -> PlanEvent:
+    """``instance`` is given exactly when the result brought no usable plan."""
+    note = r.message[:500] if instance is not None else ""
+    if instance is None and not r.status.has_plan:
+        note = "(best plan so far)"
+    return PlanEvent(
+        index=index,
+        planner=r.planner,
+        encoding=r.encoding,
+        status=r.status.value,
+        cost=r.cost,
+        actions=r.plan,
+        wall_time_s=r.wall_time_s,
+        engine_time_s=r.engine_time_s,
+        message=note,
+        instance=instance,
+    )
+
+
+def _execute_plan(
+    belief: BeliefState, plan: tuple[str, ...], world: World, t: _Tally
+) -> tuple[BeliefState, ReplanEvent | None]:
+    """Execute a plan until it ends or something calls for a replan."""
+    planned = belief  # the belief the plan was made from
+    for text in plan:
+        action = parse_action(text)
+        why = belief.check(action) or _entropy_rose(action, belief, planned)
+        if why:
+            return belief, ReplanEvent(t.steps, ReplanReason.PRECONDITION, f"{action}: {why}")
+        t.steps += 1
+        cost = belief.cost(action)
+        t.cost += cost
+        t.events.append(ActionEvent(t.steps, str(action), cost))
+        rotation = belief.rotation_estimate(action.args[1]) if action.name == "insert" else None
+        outcome = world.execute(action)
+        after = belief.apply(action, outcome)
+        _count(action, outcome, belief, rotation, t)
+        _observe(action, outcome, after, t)
+        replan = _compare(action, outcome, t)
+        if action.name == "receive_feedback":
+            try:
+                after.planning_instance  # noqa: B018 - validates the new commitment
+            except InstanceError as e:  # contradicts what failed insertions proved
+                return belief, ReplanEvent(
+                    t.steps, ReplanReason.INCONSISTENT_ANSWER, f"answer ignored: {e}"
+                )
+        belief = after
+        if replan is not None:
+            return belief, replan
+    if belief.done:
+        return belief, None
+    return belief, ReplanEvent(t.steps, ReplanReason.PLAN_EXHAUSTED, "pieces remain")
+
+
+def _entropy_rose(action: DomainAction, now: BeliefState, planned: BeliefState) -> str | None:
+    if action.name != "insert":
+        return None
+    blob, shape = action.args
+    if (blob, shape) in now.committed:
+        return None
+    threshold = bq.decision_threshold(now.base.params)
+    eta_now, eta_then = now.eta(blob), planned.eta(blob)
+    if eta_now >= threshold > eta_then:
+        return f"eta({blob}) rose from {eta_then:.3f} to {eta_now:.3f} >= {threshold:.3f}: ask"
+    return None
+
+
+def _count(
+    action: DomainAction,
+    outcome: Outcome,
+    before: BeliefState,
+    rotation: tuple[float, float] | None,
+    t: _Tally,
+) -> None:
+    name = action.name
+    truth = before.base.truth
+    if name == "observe_table":
+        t.table += 1
+    elif name == "show_blob":
+        t.shows += 1
+    elif name == "pick" and not outcome.success:
+        t.grasp_failures += 1
+    elif name == "receive_feedback":
+        t.questions += 1
+        if truth is not None and outcome.answer != truth.shape_of(action.args[0]):
+            t.wrong_answers += 1  # a diagnostic only: the executive never acts on truth
+    elif name == "insert":
+        if not outcome.success:
+            t.insert_failures += 1
+        elif truth is not None and rotation is not None:
+            blob, shape = action.args
+            real = next(b.rotation_deg for b in truth.blobs if b.blob == blob)
+            error = bq.angular_difference(rotation[0], real, get_shape(shape).period_deg)
+            if abs(error) > before.base.params.alpha_deg:
+                t.rotation_misses += 1  # the spec's insert ignores it; eps_rot bounds its rate
+
+
+def _observe(action: DomainAction, outcome: Outcome, after: BeliefState, t: _Tally) -> None:
+    if action.name == "observe_table" and outcome.table is not None:
+        values: dict[str, Any] = {
+            "k": after.k,
+            "sigma": math.sqrt(after.position_var),
+            "eps_xyz": after.eps_xyz,
+            "centroids": {b: list(c) for b, c in after.centroids},
+        }
+        t.events.append(ObservationEvent(t.steps, "table", values))
+    elif action.name == "show_blob":
+        blob = action.args[0]
+        estimate = after.rotation_estimate()
+        values = {
+            "blob": blob,
+            "m": after.m,
+            "eps_rot": after.eps_rot,
+            "rotation_deg": outcome.rotation_deg,
+            "estimate_deg": None if estimate is None else estimate[0],
+            "similarity": dict(outcome.similarity),
+            "ml_shape": after.ml_shape(blob),
+            "eta": after.eta(blob),
+        }
+        t.events.append(ObservationEvent(t.steps, "show", values))
+
+
+def _compare(action: DomainAction, outcome: Outcome, t: _Tally) -> ReplanEvent | None:
+    """The outcome event, and the replan it calls for when it is not what the plan assumed."""
+    name = action.name
+    expected, actual, reason = "done", "done", None
+    if name == "pick":
+        expected, actual = "grasp holds", "held" if outcome.success else "missed"
+        reason = None if outcome.success else ReplanReason.GRASP_FAILED
+    elif name == "receive_feedback":
+        expected, actual = action.args[1], str(outcome.answer)
+        reason = None if outcome.answer == action.args[1] else ReplanReason.WRONG_GUESS
+    elif name == "insert":
+        expected, actual = "fits", "fitted" if outcome.success else "does not fit"
+        reason = None if outcome.success else ReplanReason.INSERT_FAILED
+    elif not outcome.success:
+        actual = outcome.message or "failed"
+        reason = ReplanReason.PRECONDITION
+    if outcome.message and name != "insert":
+        actual = f"{actual} ({outcome.message})"
+    t.events.append(
+        OutcomeEvent(t.steps, str(action), outcome.success, expected, actual, reason is not None)
+    )
+    if reason is None:
+        return None
+    return ReplanEvent(t.steps, reason, f"{action}: expected {expected}, got {actual}")

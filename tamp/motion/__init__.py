@@ -1,0 +1,1 @@
+"""Motion of the two arms: inverse kinematics, trajectories, collision checks (pydrake)."""

@@ -1,0 +1,232 @@
+"""The live belief: closed forms after observations, S updates, instances for replanning."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from tamp import belief as bq
+from tamp.belief.state import BeliefState, without_pieces
+from tamp.domain.actions import DomainAction, parse_action
+from tamp.domain.generate import generate
+from tamp.domain.observations import Outcome, TableObservation
+from tamp.domain.params import Params
+from tamp.domain.shapes import get_shape
+from tamp.errors import TampError
+from tamp.worlds.abstract import AbstractWorld, FaultConfig
+
+OBSERVE = DomainAction("observe_table")
+
+
+def test_parse_action_reads_every_planned_form() -> None:
+    assert parse_action("observe_table") == DomainAction("observe_table")
+    assert parse_action("pick(d1)") == DomainAction("pick", ("d1",))
+    assert parse_action("assume_pose(catcher, cavity:star5)") == DomainAction(
+        "assume_pose", ("catcher", "cavity:star5")
+    )
+    assert parse_action("receive_feedback(d2, star5)").args == ("d2", "star5")
+    for text in ("insert(d1, star5)", "show_blob(d3)", "assume_pose(picker, show)"):
+        assert str(parse_action(text)) == text
+    for bad in ("pick", "pick(d1, d2)", "fly(d1)", "pick(d1"):
+        with pytest.raises(TampError):
+            parse_action(bad)
+
+
+def _observe(belief: BeliefState, world: AbstractWorld, k: int) -> tuple[BeliefState, list]:
+    seen = []
+    for _ in range(k):
+        obs = world.observe_table()
+        seen.append(obs)
+        belief = belief.apply(OBSERVE, Outcome(True, table=obs))
+    return belief, seen
+
+
+@pytest.mark.parametrize("k", [1, 2, 5, 8, 10])
+def test_k_table_observations_give_the_closed_form(k: int) -> None:
+    inst = generate(3, 4)
+    belief, seen = _observe(BeliefState.from_instance(inst), AbstractWorld(inst, 4), k)
+    p = inst.params
+    assert belief.k == k
+    assert belief.position_var == pytest.approx(p.sigma_obs**2 / k, rel=1e-12)
+    assert belief.position_var == pytest.approx(bq.posterior_variance(k, p.sigma_obs, None))
+    assert belief.eps_xyz == bq.eps_xyz(k, p)
+    # Equal variances and an infinite prior: the fused centroid is the plain mean.
+    for blob in inst.blobs:
+        points = [dict(o.centroids)[blob.id] for o in seen]
+        assert belief.centroid(blob.id) == pytest.approx(tuple(np.mean(points, axis=0)))
+
+
+def test_a_finite_prior_follows_the_closed_form_too() -> None:
+    inst = generate(2, 1, params=Params(sigma0=0.01))
+    belief, _ = _observe(BeliefState.from_instance(inst), AbstractWorld(inst, 1), 4)
+    assert belief.position_var == pytest.approx(bq.posterior_variance(4, 0.005, 0.01))
+
+
+def test_table_noise_has_the_configured_spread() -> None:
+    inst = generate(1, 2)
+    world = AbstractWorld(inst, 2)
+    assert inst.truth is not None
+    true = np.array(inst.truth.blobs[0].position)
+    errors = np.array([world.observe_table().centroids[0][1] for _ in range(4000)]) - true
+    assert errors.std(axis=0) == pytest.approx([inst.params.sigma_obs] * 3, rel=0.05)
+
+
+def _holding(inst_seed: int = 3, pieces: int = 1) -> tuple[BeliefState, AbstractWorld, str]:
+    """A belief and world after k_min observations and a successful pick, picker at show."""
+    inst = generate(pieces, inst_seed)
+    world = AbstractWorld(inst, inst_seed)
+    belief, _ = _observe(BeliefState.from_instance(inst), world, bq.k_min(inst.params))
+    blob = inst.blobs[0].id
+    for text in (f"pick({blob})", "assume_pose(picker, show)"):
+        action = parse_action(text)
+        belief = belief.apply(action, world.execute(action))
+    return belief, world, blob
+
+
+def test_the_fused_rotation_is_the_cyclic_fusion_over_the_shape_period() -> None:
+    belief, world, blob = _holding()
+    show = DomainAction("show_blob", (blob,))
+    observed = []
+    for _ in range(5):
+        outcome = world.execute(show)
+        observed.append(outcome.rotation_deg)
+        belief = belief.apply(show, outcome)
+    shape = belief.ml_shape(blob)
+    period = get_shape(shape).period_deg
+    mean, var = 0.0, math.inf
+    for theta in observed:
+        mean, var = bq.cyclic_fuse(mean, var, theta, 25.0, period)
+    estimate = belief.rotation_estimate()
+    assert estimate == (mean, var)
+    assert var == pytest.approx(belief.base.params.nu_obs_deg**2 / 5)
+    assert belief.m == 5 and belief.eps_rot == bq.eps_rot(5, belief.base.params)
+
+
+def test_rotation_fusion_wraps_at_the_symmetry_period() -> None:
+    belief, _, blob = _holding()
+    period = get_shape(belief.ml_shape(blob)).period_deg
+    for theta in (period - 1.0, 1.0):  # either side of the wrap: the mean is at 0
+        belief = belief.apply(DomainAction("show_blob", (blob,)), Outcome(True, rotation_deg=theta))
+    mean, _ = belief.rotation_estimate() or (math.nan, 0)
+    assert min(mean, period - mean) == pytest.approx(0.0, abs=1e-9)
+
+
+def test_a_show_replaces_the_row_and_a_failed_insertion_zeroes_its_pair() -> None:
+    inst = generate(3, 2, colours=["blue"])
+    belief = BeliefState.from_instance(inst)
+    blob, (a, b, _) = "d1", (s.id for s in inst.shapes)
+    belief = replace(belief, holding=blob, picker="show")
+    row = ((a, 0.9), (b, 0.3))
+    belief = belief.apply(DomainAction("show_blob", (blob,)), Outcome(True, similarity=row))
+    assert belief.s_value(blob, a) == 0.9 and belief.s_value(blob, b) == 0.3
+    belief = belief.apply(DomainAction("insert", (blob, a)), Outcome(False))
+    assert belief.s_value(blob, a) == 0.0 and belief.holding == blob
+    assert belief.to_instance().S[0, inst.shape_index(a)] == 0.0
+    # Zero stays zero whatever a later show says.
+    belief = belief.apply(DomainAction("show_blob", (blob,)), Outcome(True, similarity=row))
+    assert belief.s_value(blob, a) == 0.0
+    assert not belief.is_ml(blob, a)
+
+
+def test_the_real_answer_sets_m_and_u_and_a_failed_insertion_drops_them() -> None:
+    inst = generate(3, 2, colours=["blue"])
+    belief = replace(BeliefState.from_instance(inst), holding="d1", picker="show")
+    wrong = inst.shapes[0].id
+    belief = belief.apply(
+        DomainAction("receive_feedback", ("d1", inst.shapes[1].id)), Outcome(True, answer=wrong)
+    )
+    assert belief.committed == (("d1", wrong),) and belief.confirmed == (("d1", wrong),)
+    assert belief.eta("d1") == 0.0 and belief.is_ml("d1", wrong)
+    assert belief.to_instance().init.confirmed == (("d1", wrong),)
+    belief = belief.apply(DomainAction("insert", ("d1", wrong)), Outcome(False))
+    assert belief.committed == () and belief.confirmed == ()
+
+
+def test_to_instance_leaves_inserted_pieces_out_and_starts_from_now() -> None:
+    belief, _world, blob = _holding(pieces=3, inst_seed=6)
+    assert belief.base.truth is not None
+    shape = belief.base.truth.shape_of(blob)
+    belief = replace(belief, picker="neutral", catcher=f"cavity:{shape}", m=4)
+    inst = belief.to_instance()
+    assert inst.init.holding == blob and inst.init.rotation_observations == 4
+    assert inst.init.table_observations == bq.k_min(inst.params)
+    belief = belief.apply(DomainAction("insert", (blob, shape)), Outcome(True))
+    inst = belief.to_instance()
+    assert inst.n == 2 and blob not in {b.id for b in inst.blobs}
+    assert shape not in {s.id for s in inst.shapes}
+    assert inst.truth is not None and len(inst.truth.blobs) == 2
+    assert inst.init.picker == "oversphere" and inst.init.holding is None
+    assert inst.init.catcher == f"cavity:{shape}"
+
+
+def test_without_pieces_matches_a_smaller_instance() -> None:
+    inst = generate(4, 9)
+    assert inst.truth is not None
+    t = inst.truth.blobs[0]
+    smaller = without_pieces(inst, [(t.blob, t.shape)])
+    assert smaller.n == 3 and smaller.truth is not None
+    i, j = inst.blob_index(t.blob), inst.shape_index(t.shape)
+    assert smaller.S.tolist() == np.delete(np.delete(inst.S, i, 0), j, 1).tolist()
+
+
+def test_preconditions_are_checked_on_the_live_belief() -> None:
+    inst = generate(1, 1)
+    belief = BeliefState.from_instance(inst)
+    blob, shape = inst.blobs[0].id, inst.shapes[0].id
+    assert "eps_xyz" in (belief.check(DomainAction("pick", (blob,))) or "")
+    assert belief.check(OBSERVE) is None
+    assert belief.check(DomainAction("assume_pose", ("picker", "neutral")))
+    held = replace(belief, holding=blob, m=4, catcher=f"cavity:{shape}")
+    insert = DomainAction("insert", (blob, shape))
+    assert held.check(insert) is None
+    low = held.apply(DomainAction("show_blob", (blob,)), Outcome(True, similarity=((shape, 0.3),)))
+    assert "b_min" in (replace(low, m=4).check(insert) or "")
+    confirmed = replace(low, m=4, committed=((blob, shape),), confirmed=((blob, shape),))
+    assert confirmed.check(insert) is None
+    assert "eps_rot" in (replace(held, m=1).check(insert) or "")
+
+
+def test_costs_follow_the_spec_formulas() -> None:
+    inst = generate(3, 2, colours=["blue"])
+    b = replace(BeliefState.from_instance(inst), k=3, m=2, holding="d1")
+    p = inst.params
+    assert b.cost(OBSERVE) == bq.cost_observe_table(3, p)
+    assert b.cost(DomainAction("pick", ("d2",))) == bq.cost_pick(3, p)
+    assert b.cost(DomainAction("show_blob", ("d1",))) == bq.cost_show_blob(2, p)
+    eta = b.eta("d1")
+    assert 0 < eta < 1
+    s = inst.shapes[0].id
+    assert b.cost(DomainAction("insert", ("d1", s))) == 1 + eta
+    assert b.cost(DomainAction("receive_feedback", ("d1", s))) == 1 + p.zeta - eta
+
+
+def test_fault_rates_are_validated_and_applied() -> None:
+    with pytest.raises(TampError, match="wrong-answer-rate"):
+        FaultConfig(wrong_answer_rate=1.5)
+    inst = generate(1, 1)
+    world = AbstractWorld(inst, 0, FaultConfig(grasp_failure_rate=1.0))
+    assert not world.execute(DomainAction("pick", (inst.blobs[0].id,))).success
+    lying = AbstractWorld(generate(2, 1, colours=["green"]), 0, FaultConfig(wrong_answer_rate=1))
+    lying.execute(DomainAction("pick", ("d1",)))
+    truth = lying.instance.truth
+    assert truth is not None
+    answer = lying.execute(DomainAction("receive_feedback", ("d1", "triangle"))).answer
+    assert answer is not None and answer != truth.shape_of("d1")
+
+
+def test_a_world_is_reproducible_from_its_seed() -> None:
+    inst = generate(2, 5)
+    a, b = AbstractWorld(inst, 11), AbstractWorld(inst, 11)
+    assert a.observe_table() == b.observe_table()
+    a.reset(inst)
+    c = AbstractWorld(inst, 11)
+    assert a.observe_table() == c.observe_table()
+    assert isinstance(a.observe_table(), TableObservation)
+
+
+def test_fault_labels_name_every_rate() -> None:
+    assert FaultConfig(wrong_answer_rate=0.05).label == "wrong 0.05, grasp 0, poor 0, noise 0.05"
+    assert "(x0.3-0.4)" in FaultConfig(poor_grasp_factor=(0.3, 0.4)).label

@@ -1,0 +1,155 @@
+"""Interleaved planning and execution in the abstract world, with fast-downward (lama)."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import replace
+
+import pytest
+
+from tamp.belief.state import BeliefState
+from tamp.domain.actions import DomainAction
+from tamp.domain.generate import generate
+from tamp.domain.instance import Instance, from_dict
+from tamp.domain.observations import Outcome
+from tamp.domain.params import Params
+from tamp.executive.events import ActionEvent, OutcomeEvent, PlanEvent, ReplanEvent, ReplanReason
+from tamp.executive.loop import ExecutiveConfig, _entropy_rose, run_episode
+from tamp.executive.timeline import format_summary, format_timeline
+from tamp.planners.results import PlanResult, Status
+from tamp.planners.runner import solve
+from tamp.worlds.abstract import AbstractWorld, FaultConfig
+
+NO_NOISE = FaultConfig(perception_noise=0.0)
+
+
+class ScriptedWorld(AbstractWorld):
+    """An abstract world that also misses the first ``misses`` picks and lies once."""
+
+    def __init__(
+        self, instance: Instance, seed: int = 0, config: FaultConfig | None = None,
+        misses: int = 0, lie: bool = False,
+    ) -> None:  # fmt: skip
+        super().__init__(instance, seed, config)
+        self.misses, self.lie = misses, lie
+
+    def execute(self, action: DomainAction) -> Outcome:
+        if action.name == "pick" and self.misses > 0:
+            self.misses -= 1
+            return Outcome(False, message="scripted miss")
+        if action.name == "receive_feedback" and self.lie:
+            self.lie = False
+            assert self.instance.truth is not None
+            true = self.instance.truth.shape_of(action.args[0])
+            colour = self.instance.blobs[self.instance.blob_index(action.args[0])].colour
+            wrong = [
+                s.id
+                for s in self.instance.shapes
+                if s.colour == colour and s.id not in (true, action.args[1])
+            ]
+            return Outcome(True, answer=wrong[0])
+        return super().execute(action)
+
+
+def _replans(episode_events: tuple[object, ...]) -> list[ReplanEvent]:
+    return [e for e in episode_events if isinstance(e, ReplanEvent)]
+
+
+def test_no_noise_and_a_perfect_user_execute_exactly_the_first_plan() -> None:
+    inst = generate(4, 3, noise=0.0)
+    episode = run_episode(inst, AbstractWorld(inst, 3, NO_NOISE))
+    s = episode.summary
+    assert s.success and s.replans == 0 and s.plans == 1
+    (plan,) = [e for e in episode.events if isinstance(e, PlanEvent)]
+    executed = tuple(e.action for e in episode.events if isinstance(e, ActionEvent))
+    assert executed == plan.actions
+    assert plan.cost is not None and s.executed_cost == pytest.approx(plan.cost, abs=1e-4)
+    assert s.table_observations >= 8 and s.shows >= 4 * 4
+    assert "success" in format_summary(s) and "plan 1" in format_timeline(episode)
+    log = json.loads(json.dumps(episode.to_json()))
+    assert {e["kind"] for e in log["events"]} >= {"plan", "action", "observation", "outcome"}
+
+
+def test_a_wrong_answer_triggers_a_replan_that_still_finishes() -> None:
+    # b_min = 1: every insertion needs the user's confirmation.
+    inst = generate(3, 2, colours=["blue"], params=Params(b_min=1.0))
+    episode = run_episode(inst, ScriptedWorld(inst, 2, lie=True))
+    s = episode.summary
+    assert s.success, s.failure
+    reasons = [r.reason for r in _replans(episode.events)]
+    assert ReplanReason.WRONG_GUESS in reasons and ReplanReason.INSERT_FAILED in reasons
+    assert s.wrong_answers == 1 and s.insert_failures == 1 and s.questions >= 4
+
+
+def test_a_grasp_failure_is_retried() -> None:
+    inst = generate(2, 5)
+    episode = run_episode(inst, ScriptedWorld(inst, 5, misses=1))
+    s = episode.summary
+    assert s.success and s.grasp_failures == 1 and s.replans == 1
+    (replan,) = _replans(episode.events)
+    assert replan.reason is ReplanReason.GRASP_FAILED
+    picks = [e for e in episode.events if isinstance(e, OutcomeEvent) and "pick" in e.action]
+    assert [p.success for p in picks][:2] == [False, True]
+
+
+def test_a_show_similarity_below_b_min_leads_to_a_question() -> None:
+    inst = generate(1, 4, noise=0.0)
+    faults = FaultConfig(perception_noise=0.0, poor_grasp_rate=1.0, poor_grasp_factor=(0.4, 0.4))
+    episode = run_episode(inst, AbstractWorld(inst, 4, faults))
+    s = episode.summary
+    assert s.success and s.questions == 1
+    (replan,) = _replans(episode.events)
+    assert replan.reason is ReplanReason.PRECONDITION and "b_min" in replan.detail
+
+
+def test_the_replanning_budget_ends_the_episode() -> None:
+    inst = generate(1, 1)
+    config = ExecutiveConfig(max_replans=2)
+    episode = run_episode(inst, ScriptedWorld(inst, 1, misses=100), config)
+    s = episode.summary
+    assert not s.success and "budget" in s.failure and s.plans == 3 and s.replans == 2
+
+
+def test_a_planning_failure_fails_the_episode_cleanly() -> None:
+    def unsolvable(inst: Instance, planner: str, enc: str, t: float, m: int | None) -> PlanResult:
+        return PlanResult(Status.UNSOLVABLE, planner, enc, (), (), None, 0.1, None, "", False, "no")
+
+    inst = generate(1, 1)
+    episode = run_episode(inst, AbstractWorld(inst, 1), solve_fn=unsolvable)
+    assert not episode.summary.success and "unsolvable" in episode.summary.failure
+    (plan,) = [e for e in episode.events if isinstance(e, PlanEvent)]
+    assert plan.instance is not None and from_dict(plan.instance) == inst  # reproducible
+
+
+def test_direct_insertion_is_refused_when_entropy_rose_past_the_threshold() -> None:
+    inst = from_dict(
+        {
+            "name": "yellow-pair",
+            "blobs": [{"id": "d1", "colour": "yellow"}, {"id": "d2", "colour": "yellow"}],
+            "shapes": [
+                {"id": "cross", "colour": "yellow"},
+                {"id": "circular_sector", "colour": "yellow"},
+            ],
+            "similarity": [[0.95, 0.3], [0.9, 0.9]],
+        }
+    )
+    planned = replace(BeliefState.from_instance(inst), holding="d1", picker="show")
+    now = planned.apply(
+        DomainAction("show_blob", ("d1",)),
+        Outcome(True, similarity=(("cross", 0.9), ("circular_sector", 0.9))),
+    )
+    insert = DomainAction("insert", ("d1", "cross"))
+    assert planned.eta("d1") < 0.75 <= now.eta("d1")
+    assert "rose" in (_entropy_rose(insert, now, planned) or "")
+    assert _entropy_rose(insert, now, now) is None  # the replanner saw it: obeyed
+
+
+def test_a_timed_out_planner_hands_over_its_best_plan() -> None:
+    def timed_out(inst: Instance, planner: str, enc: str, t: float, m: int | None) -> PlanResult:
+        return replace(solve(inst, "fast-downward", enc, t, m), status=Status.TIMEOUT)
+
+    inst = generate(1, 2)
+    episode = run_episode(inst, AbstractWorld(inst, 2), solve_fn=timed_out)
+    assert episode.summary.success
+    (plan,) = [e for e in episode.events if isinstance(e, PlanEvent)]
+    assert plan.status == "timeout" and plan.message == "(best plan so far)"
