@@ -5,7 +5,7 @@ could not execute); 2 bad input or usage (argparse's own code, and every ``TampE
 one line naming the file, field and value); 130 interrupted by Ctrl-C.
 
 Option helpers import nothing heavy, so ``tamp --help`` stays fast: default values come
-from the light modules (``tamp.domain.params``, ``tamp.domain.shapes``,
+from the light modules (``tamp.domain.params``, ``tamp.domain.colours``,
 ``tamp.planners.registry``), and each command imports its machinery when it runs.
 """
 
@@ -58,7 +58,7 @@ def floats(text: str) -> list[float]:
 
 
 def add_colours(p: argparse.ArgumentParser) -> None:
-    from tamp.domain.shapes import COLOURS
+    from tamp.domain.colours import COLOURS
 
     p.add_argument(
         "--colours", type=words, default=None,

@@ -12,7 +12,8 @@ from tamp.cli.common import EXIT_OK, SubParsers
 
 
 def add_parsers(sub: SubParsers) -> None:
-    from tamp.sim.render import CAMERAS, OVERVIEW_EYE_W, POSES
+    from tamp.sim.cameras import CAMERAS, OVERVIEW_EYE_W
+    from tamp.sim.poses import ARM_POSES
 
     v = sub.add_parser(
         "view",
@@ -42,7 +43,7 @@ def add_parsers(sub: SubParsers) -> None:
     r.add_argument("-o", "--output", type=Path, required=True, help="PNG file to write")
     r.add_argument(
         "--pose",
-        choices=POSES,
+        choices=tuple(ARM_POSES),
         default="present",
         help="arm configuration: present (default; the picker reaches towards the sphere "
         "the catcher holds in the insertion region, every piece still in view) or neutral "

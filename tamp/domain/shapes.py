@@ -16,6 +16,8 @@ from types import MappingProxyType
 import numpy as np
 import numpy.typing as npt
 
+from tamp.domain.colours import COLOUR_RGB, COLOURS
+
 PIECE_HEIGHT = 0.03
 """Height of each prismatic piece, metres."""
 PIECE_DIAMETER = 0.05
@@ -25,17 +27,6 @@ PIECE_MASS = 0.05
 CAVITY_SCALE = 1.12
 """A cavity is the piece outline scaled by this factor, for insertion clearance."""
 
-COLOUR_RGB: Mapping[str, tuple[float, float, float]] = MappingProxyType(
-    {
-        "yellow": (0.95, 0.80, 0.10),
-        "blue": (0.10, 0.25, 0.85),
-        "red": (0.85, 0.10, 0.10),
-        "green": (0.10, 0.65, 0.20),
-    }
-)
-"""RGB in 0..1 of each piece colour, keyed by colour name."""
-COLOURS: tuple[str, ...] = tuple(COLOUR_RGB)
-"""The four colour names, in the fixed order of belief-domain section 1."""
 
 Outline = tuple[tuple[float, float], ...]
 

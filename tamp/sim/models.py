@@ -9,6 +9,7 @@ test fails when the committed files drift from what this module writes.
 from __future__ import annotations
 
 import hashlib
+import importlib.resources
 import json
 import math
 import sys
@@ -26,7 +27,18 @@ from tamp.domain.scene import TABLE_TOP_Z, TABLE_X, TABLE_Y
 from tamp.domain.shapes import CAVITY_SCALE, PIECE_HEIGHT, PIECE_MASS, SHAPES, Shape
 
 PACKAGE = "tamp_models"
-MODELS_DIR = Path(__file__).resolve().parents[2] / "drake_models"
+
+
+def _models_dir() -> Path:
+    """``drake_models/``: package data of an installed tamp (the wheel carries it as
+    ``tamp/drake_models``), else the folder at the top of this checkout."""
+    packaged = importlib.resources.files("tamp") / "drake_models"
+    if packaged.is_dir():
+        return Path(str(packaged))
+    return Path(__file__).resolve().parents[2] / "drake_models"
+
+
+MODELS_DIR = _models_dir()
 
 TABLE_THICKNESS = 0.04
 TABLE_RGBA = (0.82, 0.82, 0.82, 1.0)

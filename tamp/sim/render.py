@@ -19,6 +19,8 @@ import numpy as np
 import numpy.typing as npt
 
 from tamp.errors import TampError
+from tamp.sim.cameras import CAMERAS, OVERVIEW_EYE_W, OVERVIEW_FOV, OVERVIEW_SIZE, OVERVIEW_TARGET_W
+from tamp.sim.poses import ARM_POSES
 
 if TYPE_CHECKING:
     from pydrake.math import RigidTransform
@@ -26,16 +28,8 @@ if TYPE_CHECKING:
     from tamp.sim.scenario import CameraParams, Scenario
     from tamp.sim.station import Station
 
-POSES = ("neutral", "present")
-"""The names of ``tamp.sim.poses.ARM_POSES`` (kept here so the CLI needs no pydrake)."""
-CAMERAS = ("kinect", "overview")
-OVERVIEW_EYE_W = (0.9, -1.6, 2.0)
-OVERVIEW_TARGET_W = (1.0, 0.15, 0.9)
-"""The overview camera looks from OVERVIEW_EYE_W (in front of the table's -y side, above
-it) at OVERVIEW_TARGET_W (above the table's centre), world z up in the image."""
-OVERVIEW_SIZE = (960, 720)
-OVERVIEW_FOV = 1.0472
-"""Horizontal field of view of the overview camera, rad."""
+POSES = tuple(ARM_POSES)
+"""The named arm configurations of ``tamp.sim.poses``."""
 
 
 @dataclass(frozen=True)
@@ -131,8 +125,6 @@ def render_scenario(
     scenario: Scenario, pose: str = "present", camera: str = "kinect"
 ) -> CameraImages:
     """The named camera's images of ``scenario`` with both arms in the named pose."""
-    from tamp.sim.poses import ARM_POSES
-
     if pose not in ARM_POSES:
         raise TampError(f"unknown pose {pose!r} (known: {', '.join(ARM_POSES)})")
     return render_station(build_render_station(scenario, camera), ARM_POSES[pose])

@@ -194,3 +194,20 @@ def test_export(thesis_file: Path, tmp_path: Path, capsys: pytest.CaptureFixture
         assert "(define" in text, name
     printed = capsys.readouterr().out
     assert all(name in printed for name in names)
+
+
+@pytest.mark.parametrize("argv", [["--help"], ["planners"], ["plan", "--help"]])
+def test_help_and_planners_load_no_planner_and_no_drake(argv: list[str]) -> None:
+    # What makes them slow is what they import; the time itself is measured by hand
+    # (docs/architecture.md), never asserted.
+    code = (
+        "import sys\nfrom tamp.cli import main\ntry:\n    main(sys.argv[1:])\n"
+        "except SystemExit:\n    pass\nheavy = {'unified_planning', 'pydrake', 'cv2', 'numpy',"
+        " 'scipy', 'matplotlib', 'dask', 'yaml'}\n"
+        "print(sorted(m for m in sys.modules if m.split('.')[0] in heavy))"
+    )
+    r = subprocess.run(
+        [sys.executable, "-c", code, *argv], capture_output=True, text=True, timeout=60
+    )
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.splitlines()[-1] == "[]"
