@@ -2,13 +2,14 @@
 
 ``configure_parser`` registers ``drake_models/`` by its package.xml, so nothing is ever
 downloaded. The pieces, the cavity decals, the sphere and the table are generated from
-``tamp.shapes`` and the constants below; ``python -m tamp.sim.models`` rewrites them and a
+``tamp.domain.shapes`` and the constants below; ``python -m tamp.sim.models`` rewrites them and a
 test fails when the committed files drift from what this module writes.
 """
 
 from __future__ import annotations
 
 import hashlib
+import importlib.resources
 import json
 import math
 import sys
@@ -22,14 +23,23 @@ import pydrake
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 
-from tamp.shapes import CAVITY_SCALE, PIECE_HEIGHT, PIECE_MASS, SHAPES, Shape
+from tamp.domain.scene import TABLE_TOP_Z, TABLE_X, TABLE_Y
+from tamp.domain.shapes import CAVITY_SCALE, PIECE_HEIGHT, PIECE_MASS, SHAPES, Shape
 
 PACKAGE = "tamp_models"
-MODELS_DIR = Path(__file__).resolve().parents[2] / "drake_models"
 
-TABLE_X = (0.44, 1.63)
-TABLE_Y = (-0.49, 0.80)
-TABLE_TOP_Z = 0.72
+
+def _models_dir() -> Path:
+    """``drake_models/``: package data of an installed tamp (the wheel carries it as
+    ``tamp/drake_models``), else the folder at the top of this checkout."""
+    packaged = importlib.resources.files("tamp") / "drake_models"
+    if packaged.is_dir():
+        return Path(str(packaged))
+    return Path(__file__).resolve().parents[2] / "drake_models"
+
+
+MODELS_DIR = _models_dir()
+
 TABLE_THICKNESS = 0.04
 TABLE_RGBA = (0.82, 0.82, 0.82, 1.0)
 
