@@ -50,13 +50,14 @@ bench: $(STAMP)
 	$(BIN)/python bench/chapter6.py
 
 # JupyterLab on notebooks/, served on localhost only (installs the notebooks extra first).
+# Extra options go in LAB_ARGS, e.g. `make notebooks LAB_ARGS="--no-browser --allow-root"`.
 NOTEBOOK_STAMP := $(VENV)/.notebooks-installed
 $(NOTEBOOK_STAMP): $(STAMP)
 	$(BIN)/python -m pip install -q -e ".[dev,notebooks]"
 	touch $(NOTEBOOK_STAMP)
 
 notebooks: $(NOTEBOOK_STAMP)
-	$(BIN)/jupyter lab --ServerApp.ip=127.0.0.1 --ServerApp.root_dir=notebooks
+	$(BIN)/jupyter lab --ServerApp.ip=127.0.0.1 --ServerApp.root_dir=notebooks $(LAB_ARGS)
 
 # Each notebook run in full (not test mode), rendered to docs/notebooks/NN-name.html.
 notebooks-html: $(STAMP)
