@@ -35,6 +35,8 @@ from typing import Any
 
 import numpy as np
 
+from tamp.domain.colours import COLOUR_RGB
+from tamp.domain.shapes import SHAPE_IDS, get_shape, shapes_of_colour
 from tamp.perception.camera import KinectNoise, noisy_frames
 from tamp.perception.filters import FilterConfig
 from tamp.perception.measure import (
@@ -54,7 +56,6 @@ from tamp.perception.scenes import (
     pose_table,
     solve_cavity_presentation,
 )
-from tamp.shapes import COLOURS, SHAPE_IDS, get_shape, shapes_of_colour
 from tamp.sim.models import offline_environment
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -291,10 +292,10 @@ def write_plots(
     fig.savefig(out_dir / "perception-fusion.png", dpi=110)
     plt.close(fig)
 
-    fig, axes = plt.subplots(2, len(COLOURS), figsize=(13, 6.4))
+    fig, axes = plt.subplots(2, len(COLOUR_RGB), figsize=(13, 6.4))
     for row, view in enumerate(("table", "show")):
         stats = result["similarity"][view]
-        for col, colour in enumerate(COLOURS):
+        for col, colour in enumerate(COLOUR_RGB):
             ids = [s.id for s in shapes_of_colour(colour)]
             m = np.array([[stats.get(t, {}).get(c, {}).get("mean", np.nan) for c in ids]
                           for t in ids])  # fmt: skip
@@ -325,7 +326,7 @@ def markdown(result: dict[str, Any], args: argparse.Namespace) -> str:
         f"{result['wall_s']:.0f} s wall time. Kinect noise: colour std "
         f"{result['noise']['colour_std']:g}/255, depth std 1.2 mm + 1.9 mm (z - 0.4 m)^2 "
         "quantised to 1/8-pixel disparity steps; pipeline: 5-frame temporal average, Gaussian "
-        "sigma 1, Algorithm 5 (HSV from tamp.shapes' colours), rectified Algorithm 6 (1-degree "
+        "sigma 1, Algorithm 5 (HSV from tamp.domain.colours), rectified Algorithm 6 (1-degree "
         "steps over the symmetry period). The raw figures are in perception.json.",
         "",
         "## Detection and identity",
@@ -365,7 +366,10 @@ def markdown(result: dict[str, Any], args: argparse.Namespace) -> str:
         "| observation | std x / y / z (mm) | bias x / y / z (mm) | RMS error x / y / z (mm) |",
         "|---|---|---|---|",
     ]
-    for name, label in (("window", "table, 5-frame window (default)"), ("frame", "table, one frame")):
+    for name, label in (
+        ("window", "table, 5-frame window (default)"),
+        ("frame", "table, one frame"),
+    ):
         r = rep[name]
         lines.append(
             f"| {label} | {' / '.join(f'{1000 * v:.2f}' for v in r['std_m'])} | "
@@ -394,12 +398,10 @@ def markdown(result: dict[str, Any], args: argparse.Namespace) -> str:
     for view in ("table", "show"):
         stats = result["similarity"][view]
         lines += [f"**{view}**", "", "| colour | true shape | similarities |", "|---|---|---|"]
-        for colour in COLOURS:
+        for colour in COLOUR_RGB:
             for sh in shapes_of_colour(colour):
                 row = stats.get(sh.id, {})
-                cells = ", ".join(
-                    f"{c}: {row[c]['mean']:.3f} ({row[c]['std']:.3f})" for c in row
-                )
+                cells = ", ".join(f"{c}: {row[c]['mean']:.3f} ({row[c]['std']:.3f})" for c in row)
                 lines.append(f"| {colour} | {sh.id} | {cells} |")
         lines.append("")
     show_pent = result["similarity"]["show"].get("pentagon", {})
@@ -440,9 +442,7 @@ def markdown(result: dict[str, Any], args: argparse.Namespace) -> str:
     ]
     for stage in (*STAGES, "total"):
         st, wi = tim["stream"][stage], tim["window"][stage]
-        lines.append(
-            f"| {stage} | {st['median']:.1f} | {st['p95']:.1f} | {wi['median']:.1f} |"
-        )
+        lines.append(f"| {stage} | {st['median']:.1f} | {st['p95']:.1f} | {wi['median']:.1f} |")
     return "\n".join(lines) + "\n"
 
 

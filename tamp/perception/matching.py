@@ -29,10 +29,10 @@ import cv2
 import numpy as np
 import numpy.typing as npt
 
+from tamp.domain.shapes import SHAPES, Shape
 from tamp.errors import TampError
 from tamp.perception.geometry import Array, PinholeCamera
 from tamp.perception.segmentation import Segment
-from tamp.shapes import SHAPES, Shape
 
 Mask = npt.NDArray[np.bool_]
 _SHIFT = 4  # fixed-point bits for sub-pixel polygon filling
@@ -140,7 +140,7 @@ class TemplateBank:
                 angle += 0.5 * (e0 - e2) / denom * (t.period / n)
         radius = max(t.radius_px, blob.radius_px) + 0.5
         sim = 1.0 - float(errors[i]) / (math.pi * radius * radius)
-        return ShapeMatch(shape_id, max(0.0, sim), angle % t.period, int(errors[i]))
+        return ShapeMatch(shape_id, max(0.0, sim), float(angle % t.period), int(errors[i]))
 
     def compare_all(self, blob: Rectified, shape_ids: Sequence[str]) -> tuple[ShapeMatch, ...]:
         return tuple(self.compare(blob, s) for s in shape_ids)

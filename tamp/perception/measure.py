@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from tamp.domain.shapes import get_shape
 from tamp.perception.camera import Frame, KinectNoise, StationCamera, noisy_frames
 from tamp.perception.geometry import Array
 from tamp.perception.observation import HeldView, PerceivedBlob, Point, TableView
@@ -26,7 +27,6 @@ from tamp.perception.scenes import (
     pose_table,
     table_pose,
 )
-from tamp.shapes import get_shape
 from tamp.sim.scenario import PiecePose
 
 MATCH_DISTANCE = 0.025

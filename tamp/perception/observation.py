@@ -1,5 +1,5 @@
 """What perception reports, one observation per frame window, and its conversion to the
-executive's types (``tamp.worlds.base``: ``TableObservation`` for observe_table, ``Outcome``
+executive's types (``tamp.domain.observations``: ``TableObservation`` for observe_table, ``Outcome``
 for show_blob).
 
 A ``PerceivedBlob`` is the domain's blob (belief-domain section 1): a colour, a 3-D centroid,
@@ -12,15 +12,13 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Literal
+from typing import Any, Literal
 
 import numpy as np
 
+from tamp.domain.observations import Outcome, TableObservation
+from tamp.domain.shapes import PIECE_HEIGHT
 from tamp.errors import TampError
-from tamp.shapes import PIECE_HEIGHT
-
-if TYPE_CHECKING:
-    from tamp.worlds.base import Outcome, TableObservation
 
 Point = tuple[float, float, float]
 ViewKind = Literal["table", "show", "cavity"]
@@ -149,8 +147,6 @@ def assign_ids(
 
 def table_observation(view: TableView, ids: Mapping[int, str]) -> TableObservation:
     """The executive's observe_table result: each blob's resting point under its id."""
-    from tamp.worlds.base import TableObservation
-
     return TableObservation(
         tuple((ids[i], resting_point(b)) for i, b in enumerate(view.blobs) if i in ids)
     )
@@ -159,8 +155,6 @@ def table_observation(view: TableView, ids: Mapping[int, str]) -> TableObservati
 def show_outcome(view: HeldView, candidates: Sequence[str] | None = None) -> Outcome:
     """The executive's show_blob result: the rotation of the best of ``candidates`` (the shapes
     still to insert, of the blob's colour; default: every score) and their similarity row."""
-    from tamp.worlds.base import Outcome
-
     if view.kind != "show":
         raise TampError(f"show_outcome needs a show view, got a {view.kind} view")
     if view.blob is None:

@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
+from tamp.domain.shapes import PIECE_HEIGHT, SHAPE_IDS, shapes_of_colour
 from tamp.errors import TampError
 from tamp.perception import centroids as ct
 from tamp.perception.camera import Frame
@@ -37,7 +38,6 @@ from tamp.perception.segmentation import (
     segment_seeded,
     segment_table,
 )
-from tamp.shapes import PIECE_HEIGHT, SHAPE_IDS, shapes_of_colour
 
 STAGES = ("filter", "segment", "centroid", "match")
 

@@ -20,10 +20,10 @@ from typing import Any
 
 import numpy as np
 
+from tamp.domain.shapes import PIECE_HEIGHT, SHAPE_IDS
 from tamp.errors import TampError
 from tamp.perception.camera import StationCamera
 from tamp.perception.geometry import Array, PinholeCamera, rot_z, transform
-from tamp.shapes import PIECE_HEIGHT, SHAPE_IDS
 from tamp.sim.scenario import PiecePose
 
 CAVITY_SHOW_POINT_W = (1.05, 0.10, 1.25)
@@ -68,7 +68,7 @@ def perception_station_camera() -> StationCamera:
 
 def generated_layout(pieces: int, seed: int) -> tuple[PiecePose, ...]:
     """The table layout of ``tamp generate --pieces N --seed S`` (its truth), named by shape."""
-    from tamp.generate import generate
+    from tamp.domain.generate import generate
 
     truth = generate(pieces, seed).truth
     assert truth is not None

@@ -27,8 +27,8 @@ import cv2
 import numpy as np
 import numpy.typing as npt
 
+from tamp.domain.colours import COLOUR_RGB
 from tamp.errors import TampError
-from tamp.shapes import COLOURS
 
 Mask = npt.NDArray[np.bool_]
 Image = npt.NDArray[np.uint8]
@@ -63,7 +63,7 @@ class ColourRange:
 
 
 def colour_ranges(
-    colours: Mapping[str, tuple[float, float, float]] = COLOURS,
+    colours: Mapping[str, tuple[float, float, float]] = COLOUR_RGB,
     hue_tolerance: float = 10.0,
     s_min: int = 100,
     v_fraction: float = 0.7,
@@ -230,12 +230,17 @@ def segment_seeded(
     background_radius: float,
     depth: npt.NDArray[np.floating] | None = None,
     depth_range: tuple[float, float] | None = None,
+    min_contrast: float = 40.0,
 ) -> tuple[Segment | None, npt.NDArray[np.int32], npt.NDArray[np.int32]]:
     """The region grown by the watershed from a disc of ``seed_radius`` around ``seed`` (u, v)
     against background beyond ``background_radius`` (pixels) and, with ``depth`` and
-    ``depth_range``, at every finite depth outside that range. Returns (the segment or None
+    ``depth_range``, at every finite depth outside that range (those pixels are also
+    blackened for the watershed, so a depth edge is an edge). Returns (the segment or None
     when the seed is empty or off the image, the markers, the watershed labels), all in the
-    window of side 2 * background_radius + 3 around the seed; the segment's colour is ''."""
+    window of side 2 * background_radius + 3 around the seed; the segment's colour is ''. A
+    region that reaches the background ring, or whose mean colour differs from that of the
+    background just around it by less than ``min_contrast`` (RGB distance), bounds no
+    object: None."""
     h, w = rgb.shape[:2]
     u, v = seed
     if not (0 <= u < w and 0 <= v < h):
@@ -253,6 +258,10 @@ def segment_seeded(
         d = depth[y0:y1, x0:x1]
         far = np.isfinite(d) & ((d < depth_range[0]) | (d > depth_range[1]))
         markers[far] = BACKGROUND
+        # Blacken what lies outside the depth window, so the watershed sees an edge where
+        # the object passes in front of something of its own colour.
+        image = image.copy()
+        image[far] = 0
     markers[r2 <= seed_radius**2] = 2
     labels = markers.copy()
     cv2.watershed(image, labels)
@@ -272,7 +281,16 @@ def segment_seeded(
     label = comp[min(iv, comp.shape[0] - 1), min(iu, comp.shape[1] - 1)]
     if count <= 1 or label == 0:
         return None, markers, labels
-    ys, xs = np.nonzero(comp == label)
+    found = comp == label
+    ys, xs = np.nonzero(found)
+    if np.max((xs + x0 - u) ** 2 + (ys + y0 - v) ** 2) >= (background_radius - 1.5) ** 2:
+        return None, markers, labels  # it leaked to the background ring: nothing bounded
+    around = (cv2.dilate(found.astype(np.uint8), disc(2)) > 0) & ~found & (labels == BACKGROUND)
+    if not around.any():
+        return None, markers, labels
+    contrast = np.linalg.norm(image[found].mean(axis=0) - image[around].mean(axis=0))
+    if contrast < min_contrast:
+        return None, markers, labels  # no edge: the seed fell on plain background
     bx0, bx1, by0, by1 = xs.min(), xs.max() + 1, ys.min(), ys.max() + 1
     mask = comp[by0:by1, bx0:bx1] == label
     return Segment("", mask, int(bx0) + x0, int(by0) + y0), markers, labels

@@ -1,0 +1,104 @@
+"""Fit the instance generator's perception model to what the pipeline measures.
+
+Run by ``bench/calibrate_perception.py [--layouts 60] [--shows 150]``. ``calibrate``
+observes seeded table layouts and SHOW poses (seeds apart from the benchmark's) through the
+default Kinect noise and pipeline; ``write_model`` writes ``tamp/data/similarity_model.json``: per view
+(``table``, ``show``), per true shape and per candidate shape of its colour, the mean and
+standard deviation of the similarity the pipeline measured; and per view the RMS errors of
+the position (per axis) and of the rotation. ``tamp generate --noise-model measured`` draws
+each blob's similarity row from the ``table`` figures (one normal draw per candidate, as the
+synthetic model does), so generated problems are as ambiguous as the rendered world. The
+file is plain JSON: the generator reads it without importing perception or OpenCV.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from tamp.domain.shapes import SHAPE_IDS
+from tamp.perception.camera import KinectNoise
+from tamp.perception.measure import PieceTrial, show_trial, similarity_stats, table_trial
+from tamp.perception.pipeline import Pipeline
+from tamp.perception.scenes import ShowPose, generated_layout, perception_station_camera
+
+MODEL_PATH = Path(__file__).resolve().parents[1] / "data" / "similarity_model.json"
+TABLE_SEEDS = 2000
+"""Calibration layouts are ``tamp generate --pieces 1+k%10 --seed TABLE_SEEDS+k``."""
+SHOW_SEED = 3000
+
+
+def calibration_shows(count: int, seed: int = SHOW_SEED) -> list[ShowPose]:
+    """Seeded SHOW poses over the range the motion layer may choose (0.4 to 0.8 m, any yaw,
+    up to 3 cm off the axis and 2 degrees of tilt), cycling through the ten shapes."""
+    rng = np.random.default_rng(seed)
+    return [
+        ShowPose(
+            SHAPE_IDS[k % len(SHAPE_IDS)],
+            float(rng.uniform(0.4, 0.8)),
+            float(rng.uniform(0.0, 360.0)),
+            (float(rng.uniform(-0.03, 0.03)), float(rng.uniform(-0.03, 0.03))),
+            (float(rng.uniform(-2.0, 2.0)), float(rng.uniform(-2.0, 2.0))),
+        )
+        for k in range(count)
+    ]
+
+
+def view_model(trials: Sequence[PieceTrial]) -> dict[str, Any]:
+    """The JSON of one view: similarity statistics and error RMS over ``trials``."""
+    found = [t for t in trials if t.found and t.position_error is not None]
+    pos = np.array([t.position_error for t in found]) if found else np.zeros((0, 3))
+    rot = np.array([t.rotation_error_deg for t in found if t.rotation_error_deg is not None])
+    stats = similarity_stats(trials)
+    return {
+        "observations": len(trials),
+        "found": len(found),
+        "identity_accuracy": round(sum(t.identity_ok for t in trials) / max(1, len(trials)), 4),
+        "position_rms_m": [round(float(np.sqrt(np.mean(pos[:, a] ** 2))), 6) for a in range(3)],
+        "rotation_rms_deg": round(float(np.sqrt(np.mean(rot**2))), 4) if len(rot) else None,
+        "similarity": {
+            true: {
+                c: {"mean": round(s.mean, 6), "std": round(s.std, 6), "count": s.count}
+                for c, s in row.items()
+            }
+            for true, row in sorted(stats.items(), key=lambda kv: SHAPE_IDS.index(kv[0]))
+        },
+    }
+
+
+def calibrate(layouts: int = 60, shows: int = 150, seed: int = 0) -> dict[str, Any]:
+    """Measure and return the model (the content of ``similarity_model.json``)."""
+    noise = KinectNoise()
+    cam = perception_station_camera()
+    pipe = Pipeline(cam.camera)
+    rng = np.random.default_rng(seed)
+    table: list[PieceTrial] = []
+    for k in range(layouts):
+        (trial,), _ = table_trial(
+            cam, pipe, generated_layout(1 + k % 10, TABLE_SEEDS + k), noise, rng
+        )
+        table.extend(trial.pieces)
+    show: list[PieceTrial] = []
+    for k, pose in enumerate(calibration_shows(shows)):
+        behind = [p for p in generated_layout(10, SHOW_SEED + k) if p.shape != pose.shape]
+        ((shown, _),), _ = show_trial(cam, pipe, pose, noise, rng, 1, behind)
+        show.append(shown)
+    return {
+        "about": "Similarity and noise model measured by tamp.perception on rendered scenes; "
+        "written by bench/calibrate_perception.py, do not edit.",
+        "command": f"bench/calibrate_perception.py --layouts {layouts} --shows {shows} "
+        f"--seed {seed}",
+        "noise": noise.__dict__,
+        "filter_frames": pipe.config.filter.frames,
+        "views": {"table": view_model(table), "show": view_model(show)},
+    }
+
+
+def write_model(model: dict[str, Any], path: Path = MODEL_PATH) -> Path:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(model, indent=1) + "\n")
+    return path
