@@ -19,6 +19,7 @@ from typing import Any, Generic, TypeVar
 from tqdm import tqdm
 
 from tamp.errors import TampError
+from tamp.planners.isolation import die_with_parent
 
 T = TypeVar("T")
 R = TypeVar("R")
@@ -70,7 +71,9 @@ def _local(
     fn: Callable[[Any], R], todo: list[T], arg: Callable[[T], Any], jobs: int
 ) -> Iterator[Done[T, R]]:
     # Spawned, not forked: the workers themselves fork the isolated planner processes.
-    with ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context("spawn")) as pool:
+    # Each worker dies with this process (a SIGKILL of the caller leaves none behind).
+    ctx = mp.get_context("spawn")
+    with ProcessPoolExecutor(max_workers=jobs, mp_context=ctx, initializer=die_with_parent) as pool:
         pending: dict[Future[R], T] = {}
         queue = iter(todo)
         try:

@@ -2,7 +2,7 @@
 
 Exit codes: 0 the work is done; 1 the work failed (no plan, a failed episode, runs that
 could not execute); 2 bad input or usage (argparse's own code, and every ``TampError``:
-one line naming the file, field and value); 130 interrupted by Ctrl-C.
+one line naming the file, field and value); 130 interrupted by Ctrl-C; 143 by SIGTERM.
 
 Option helpers import nothing heavy, so ``tamp --help`` stays fast: default values come
 from the light modules (``tamp.domain.params``, ``tamp.domain.colours``,
@@ -22,21 +22,31 @@ EXIT_OK = 0
 EXIT_FAILED = 1
 EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130
+EXIT_TERMINATED = 143
 
 Command = Callable[[argparse.Namespace], int]
 SubParsers = Any  # argparse._SubParsersAction, private in typeshed
 
 
 def run_guarded(name: str, command: Command, args: argparse.Namespace) -> int:
-    """Run one command: a ``TampError`` is one line on stderr and exit 2, Ctrl-C exit 130."""
+    """Run one command: a ``TampError`` is one line on stderr and exit 2, Ctrl-C exit 130,
+    SIGTERM exit 143; on every way out, no process the command started survives it."""
+    from tamp.planners.isolation import Terminated, kill_descendants, sigterm_raises
+
     try:
-        return int(command(args))
+        with sigterm_raises():
+            return int(command(args))
     except TampError as e:
         print(f"tamp {name}: error: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except Terminated:
+        print(f"tamp {name}: terminated", file=sys.stderr)
+        return EXIT_TERMINATED
     except KeyboardInterrupt:
         print(f"tamp {name}: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+    finally:
+        kill_descendants()
 
 
 def words(text: str) -> list[str]:

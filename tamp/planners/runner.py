@@ -10,12 +10,10 @@ validated ones, and a plan that fails validation is ``invalid-plan``.
 
 from __future__ import annotations
 
-import contextlib
 import multiprocessing as mp
 import os
 import resource
 import shutil
-import signal
 import tempfile
 import time
 import warnings
@@ -34,6 +32,7 @@ from tamp.encodings.costs import CostMode
 from tamp.encodings.ground import GroundAction, to_domain
 from tamp.encodings.htn import encode_htn
 from tamp.encodings.split import original_name
+from tamp.planners.isolation import guard_group, kill_tree, watch_pipe
 from tamp.planners.registry import PlannerSpec, get_planner
 from tamp.planners.results import PlanResult, Status
 
@@ -97,11 +96,14 @@ def _solve_here(inst: Instance, spec: PlannerSpec, encoding: str, timeout: float
 
 
 def _child(conn: Connection, text: str, planner: str, encoding: str, timeout: float,
-           memory_mb: int | None, workdir: str) -> None:  # fmt: skip
+           memory_mb: int | None, workdir: str, watch: tuple[int, int]) -> None:  # fmt: skip
     os.setsid()  # lead a new process group, so the parent can kill our planner subprocesses
+    guard_group(*watch, workdir)  # and die, group and all, with the parent however it ends
     # Some engines leave files in the working directory (Fast Downward's output.sas);
     # the parent removes this directory once the whole group is gone.
     os.chdir(workdir)
+    os.environ["TMPDIR"] = workdir  # engines' own temporary files go with it
+    tempfile.tempdir = workdir
     if memory_mb:
         limit = memory_mb * 1024 * 1024
         resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
@@ -142,19 +144,26 @@ def solve(
     ctx = mp.get_context("fork")
     recv, send = ctx.Pipe(duplex=False)
     workdir = tempfile.mkdtemp(prefix="tamp-plan-")
+    watch = watch_pipe()
     proc = ctx.Process(
-        target=_child, args=(send, dumps(inst), planner, encoding, timeout, memory_mb, workdir)
+        target=_child,
+        args=(send, dumps(inst), planner, encoding, timeout, memory_mb, workdir, watch),
     )
-    proc.start()
-    send.close()
     child: _ChildResult | None = None
-    if recv.poll(timeout + GRACE_S):
-        try:
-            child = recv.recv()
-        except EOFError:  # the child died before it could answer
-            child = None
-    _kill_group(proc)
-    shutil.rmtree(workdir, ignore_errors=True)
+    try:  # every way out (an answer, the hard limit, Ctrl-C, SIGTERM) kills the group
+        proc.start()
+        os.close(watch[0])
+        send.close()
+        if recv.poll(timeout + GRACE_S):
+            try:
+                child = recv.recv()
+            except EOFError:  # the child died before it could answer
+                child = None
+    finally:
+        _kill_group(proc)
+        os.close(watch[1])  # the watchdog ends too
+        recv.close()
+        shutil.rmtree(workdir, ignore_errors=True)
     wall = time.perf_counter() - start
     if child is None:
         timed_out = wall >= timeout + GRACE_S - 0.5
@@ -169,9 +178,9 @@ def solve(
 
 
 def _kill_group(proc: mp.process.BaseProcess) -> None:
+    """The child, its group and every descendant (UP runs engines in sessions of their own)."""
     if proc.pid is not None:
-        with contextlib.suppress(ProcessLookupError, PermissionError):
-            os.killpg(proc.pid, signal.SIGKILL)
+        kill_tree(proc.pid)
     proc.join(5)
 
 

@@ -1,0 +1,313 @@
+"""Reading untrusted input files and writing output files atomically.
+
+Reading: ``read_text`` refuses anything that is not a regular file (a FIFO would block,
+a character device never ends) by checking it before and after a non-blocking open,
+bounds the size and decodes strict UTF-8; ``load_json`` also bounds nesting depth and
+integer length, so a hostile file is one ``InputError`` and never a traceback or a hang.
+
+Writing: ``write_atomic`` writes a temporary file created exclusively (``O_EXCL``, so a
+planted symlink is never followed) under an unpredictable name beside the target,
+fsyncs it and renames it into place; ``atomic_directory`` builds a set of files in a
+temporary directory and swaps it with the target directory in one rename, so readers
+see all the old files or all the new ones. ``check_writable`` proves an output location
+writable before any work starts.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import ctypes
+import errno
+import json
+import os
+import re
+import shutil
+import stat
+import tempfile
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+from tamp.errors import TampError
+
+MAX_INPUT_BYTES = 16 * 1024 * 1024
+"""The largest input file read (instances, suites, scenarios are kilobytes)."""
+MAX_NESTING = 64
+"""The deepest JSON nesting accepted (an instance nests four levels)."""
+MAX_INT_DIGITS = 30
+"""The longest integer literal accepted in JSON input."""
+
+
+class InputError(TampError):
+    """An input file cannot be read as text: not a regular file, too big, not UTF-8..."""
+
+    def __init__(self, source: str, message: str) -> None:
+        self.source = source
+        super().__init__(f"{source}: {message}")
+
+
+class OutputError(TampError):
+    """An output location cannot be written; raised before the work starts where possible."""
+
+    def __init__(self, target: str, message: str) -> None:
+        self.target = target
+        super().__init__(f"{target}: {message}")
+
+
+# ----------------------------------------------------------------------------- reading
+
+
+def read_text(path: str | Path, limit: int = MAX_INPUT_BYTES) -> str:
+    """The UTF-8 text of the regular file ``path``, at most ``limit`` bytes."""
+    source = str(path)
+    try:
+        before = os.stat(path)
+    except OSError as e:
+        raise InputError(source, f"cannot read: {e.strerror}") from None
+    _regular(before, source)
+    if before.st_size > limit:
+        raise InputError(source, f"file is {before.st_size} bytes, more than {limit}")
+    try:
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
+    except OSError as e:
+        raise InputError(source, f"cannot read: {e.strerror}") from None
+    try:
+        after = os.fstat(fd)
+        _regular(after, source)  # it may have been swapped between stat and open
+        with os.fdopen(fd, "rb", closefd=False) as f:
+            data = f.read(limit + 1)
+    except OSError as e:
+        raise InputError(source, f"cannot read: {e.strerror}") from None
+    finally:
+        os.close(fd)
+    if len(data) > limit:
+        raise InputError(source, f"file is more than {limit} bytes")
+    try:
+        return data.decode("utf-8", errors="strict")
+    except UnicodeDecodeError as e:
+        raise InputError(source, f"not UTF-8 text (byte {e.start}: {e.reason})") from None
+
+
+def _regular(st: os.stat_result, source: str) -> None:
+    if stat.S_ISDIR(st.st_mode):
+        raise InputError(source, "is a directory, not a file")
+    if not stat.S_ISREG(st.st_mode):
+        raise InputError(source, f"is not a regular file ({_kind(st.st_mode)})")
+
+
+def _kind(mode: int) -> str:
+    for test, name in (
+        (stat.S_ISFIFO, "a FIFO"),
+        (stat.S_ISCHR, "a character device"),
+        (stat.S_ISBLK, "a block device"),
+        (stat.S_ISSOCK, "a socket"),
+    ):
+        if test(mode):
+            return name
+    return "not a plain file"
+
+
+_STRING = re.compile(r'"(?:[^"\\]|\\.)*"')
+_BRACKET = re.compile(r"[\[\]{}]")
+
+
+def check_nesting(text: str, source: str, limit: int = MAX_NESTING) -> None:
+    """Refuse brackets nested deeper than ``limit`` (outside strings), before parsing."""
+    depth = 0
+    for m in _BRACKET.finditer(_STRING.sub("", text)):
+        depth += 1 if m.group() in "[{" else -1
+        if depth > limit:
+            raise InputError(source, f"nested more than {limit} levels deep")
+
+
+def _bounded_int(literal: str) -> int:
+    digits = literal.lstrip("-")
+    if len(digits) > MAX_INT_DIGITS:
+        raise ValueError(f"an integer of {len(digits)} digits (at most {MAX_INT_DIGITS})")
+    return int(literal)
+
+
+def _no_constant(name: str) -> float:
+    raise ValueError(f"{name} is not a JSON number")
+
+
+def parse_json(text: str, source: str) -> Any:
+    """Parse JSON text strictly: bounded nesting and integers, no NaN or Infinity literals."""
+    check_nesting(text, source)
+    try:
+        return json.loads(text, parse_int=_bounded_int, parse_constant=_no_constant)
+    except json.JSONDecodeError as e:
+        raise InputError(source, f"invalid JSON at line {e.lineno}: {e.msg}") from None
+    except (ValueError, RecursionError) as e:
+        raise InputError(source, f"invalid JSON: {e}") from None
+
+
+def load_json(path: str | Path, limit: int = MAX_INPUT_BYTES) -> Any:
+    """``parse_json`` of ``read_text(path)``."""
+    return parse_json(read_text(path, limit), str(path))
+
+
+# ----------------------------------------------------------------------------- writing
+
+
+def _fsync_dir(path: Path) -> None:
+    with contextlib.suppress(OSError):
+        fd = os.open(path, os.O_RDONLY | os.O_DIRECTORY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+
+
+def write_atomic(path: str | Path, data: str | bytes) -> Path:
+    """Write ``data`` to ``path`` so that it holds the old bytes or the new, never a mix.
+
+    The temporary file is created exclusively under a random name in the same directory
+    (``tempfile.mkstemp``: ``O_CREAT | O_EXCL``, so a planted symlink is refused, not
+    followed), fsynced, then renamed over ``path``.
+    """
+    target = Path(path)
+    raw = data.encode("utf-8") if isinstance(data, str) else data
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    except OSError as e:
+        raise OutputError(str(target), f"cannot write: {e.strerror}") from None
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(raw)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, target)
+    except BaseException as e:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        if isinstance(e, OSError):
+            raise OutputError(str(target), f"cannot write: {e.strerror}") from None
+        raise
+    _fsync_dir(target.parent)
+    return target
+
+
+_RENAME_EXCHANGE = 2
+
+
+def _exchange(a: Path, b: Path) -> bool:
+    """Swap two directories in one step (Linux renameat2); False where unsupported."""
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        renameat2 = libc.renameat2
+    except (OSError, AttributeError):
+        return False
+    at_fdcwd = -100
+    rc = renameat2(at_fdcwd, os.fsencode(a), at_fdcwd, os.fsencode(b), _RENAME_EXCHANGE)
+    if rc == 0:
+        return True
+    err = ctypes.get_errno()
+    if err in (errno.EINVAL, errno.ENOSYS, errno.ENOTSUP):
+        return False
+    raise OSError(err, os.strerror(err), str(b))
+
+
+@contextlib.contextmanager
+def atomic_directory(path: str | Path, allowed: frozenset[str] | None = None) -> Iterator[Path]:
+    """Yield an empty temporary directory; on a normal exit it replaces ``path`` whole.
+
+    ``path`` must not exist, be empty, or hold only names in ``allowed`` (the files this
+    writer makes): anything else is refused before any work, so no user file is lost.
+    On an exception the temporary directory is removed and ``path`` is untouched.
+    """
+    target = Path(path)
+    check_replaceable(target, allowed)
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent))
+    except OSError as e:
+        raise OutputError(str(target), f"cannot write: {e.strerror}") from None
+    try:
+        yield tmp
+        for child in tmp.iterdir():
+            with contextlib.suppress(OSError):
+                fd = os.open(child, os.O_RDONLY)
+                try:
+                    os.fsync(fd)
+                finally:
+                    os.close(fd)
+        _fsync_dir(tmp)
+        if not target.exists():
+            os.rename(tmp, target)
+        elif _exchange(tmp, target):
+            shutil.rmtree(tmp, ignore_errors=True)  # now the old contents
+        else:  # no atomic swap here: move the old one aside first, then the new one in
+            aside = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=target.parent))
+            os.rename(target, aside / "old")
+            os.rename(tmp, target)
+            shutil.rmtree(aside, ignore_errors=True)
+        _fsync_dir(target.parent)
+    except OSError as e:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise OutputError(str(target), f"cannot write: {e.strerror}") from None
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+
+
+def check_replaceable(target: Path, allowed: frozenset[str] | None) -> None:
+    """Refuse a target directory that holds files this writer did not make."""
+    if target.exists() and not target.is_dir():
+        raise OutputError(str(target), "exists and is not a directory")
+    if target.is_dir():
+        others = sorted(
+            p.name for p in target.iterdir() if allowed is None or p.name not in allowed
+        )
+        if others:
+            raise OutputError(
+                str(target),
+                f"holds other files ({', '.join(others[:3])}); choose a new or empty directory",
+            )
+    check_writable(target, directory=True)
+
+
+def check_writable(path: str | Path, directory: bool = False) -> None:
+    """Prove that ``path`` (a file, or with ``directory`` a folder) can be written, now.
+
+    Creates the nearest missing ancestor's probe file and removes it; an error names the
+    location and the reason (read-only, full, not a directory, a pseudo filesystem).
+    """
+    target = Path(path)
+    where = target if directory and target.is_dir() else target.parent
+    if not directory and target.is_dir():
+        raise OutputError(str(target), "is a directory")
+    probe_dir = where
+    while not probe_dir.exists():
+        if probe_dir.parent == probe_dir:
+            break
+        probe_dir = probe_dir.parent
+    if not probe_dir.is_dir():
+        raise OutputError(str(target), f"{probe_dir} is not a directory")
+    if _pseudo(probe_dir):
+        raise OutputError(str(target), f"{probe_dir} is on a pseudo filesystem")
+    try:
+        fd, probe = tempfile.mkstemp(prefix=".tamp-probe.", dir=probe_dir)
+    except OSError as e:
+        raise OutputError(str(target), f"cannot write there: {e.strerror}") from None
+    try:
+        try:
+            os.write(fd, b"\0" * 4096)  # a full disk fails here, not at the end of the work
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+    except OSError as e:
+        raise OutputError(str(target), f"cannot write there: {e.strerror}") from None
+    finally:
+        with contextlib.suppress(OSError):
+            os.unlink(probe)
+
+
+def _pseudo(path: Path) -> bool:
+    """/proc, /sys and the like: writes there are not files."""
+    try:
+        resolved = path.resolve()
+    except OSError:
+        return False
+    return any(resolved == Path(p) or Path(p) in resolved.parents for p in ("/proc", "/sys"))
