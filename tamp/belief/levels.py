@@ -52,14 +52,57 @@ def m_min(params: Params) -> int:
     return _least_level(eps_rot, params, "m_min")
 
 
-def k_max(params: Params) -> int:
-    """Highest position level the planner may reach: k_min + extra_levels."""
-    return k_min(params) + params.extra_levels
+def k_max(params: Params, picks: int = 1) -> int:
+    """Highest table level an optimal plan with ``picks`` picks left can need.
+
+    With ``params.extra_levels`` set, the explicit cap k_min + extra_levels instead
+    (a cap: the encoding's optimum may then be above the true one).
+
+    Derived: the least k >= k_min with
+
+        1 - ln eps_xyz(k)  >=  picks * rho * -ln(1 - eps_xyz(k)).          (*)
+
+    Claim: some optimal plan of the unbounded determinisation (levels 0, 1, 2, ...)
+    never observes the table at a level >= k*, the least k satisfying (*), so levels
+    0..k* lose nothing. Proof. Only two things depend on k: observe_table at level j
+    costs o(j) = 1 - ln eps_xyz(j), and pick at level j costs c(j) = 1 - rho ln(1 -
+    eps_xyz(j)), applicable when eps_xyz(j) <= eps_max. eps_xyz falls strictly with j,
+    so o rises and c falls, and c(j) >= 1 for every j. Take any plan that observes at
+    some level j >= k* and delete every observation it makes at levels >= k*. Every
+    other action stays applicable: only pick reads k, and after the deletion each pick
+    that was made at a level j >= k* is made at k* >= k_min instead, where picking is
+    allowed. The deleted observations include the one at level k*, so they cost at
+    least o(k*). Each of the at most ``picks`` picks (each blob on the table is picked
+    once in the determinised domain) now costs c(k*) instead of c(j), at most
+    c(k*) - 1 = rho * -ln(1 - eps_xyz(k*)) more. By (*) the plan got no dearer, so an
+    optimal plan stays optimal with its levels in 0..k*. (*) holds for some k, since
+    its left side grows without bound and its right side falls to 0; and once it holds
+    it holds at every higher level, so a plan starting above k* needs no levels beyond
+    its start (callers take max(k_max, current level)).
+    """
+    if params.extra_levels is not None:
+        return k_min(params) + params.extra_levels
+    k = k_min(params)
+    while cost_observe_table(k, params) < picks * params.rho * -math.log1p(-eps_xyz(k, params)):
+        k += 1
+    return k
 
 
 def m_max(params: Params) -> int:
-    """Highest rotation level the planner may reach: m_min + extra_levels."""
-    return m_min(params) + params.extra_levels
+    """Highest rotation level an optimal plan can need: m_min.
+
+    With ``params.extra_levels`` set, the explicit cap m_min + extra_levels instead.
+
+    Derived as for k_max, with the cost that further shows can save in place of the
+    picks' bound: no cost of the domain depends on m (insert needs only eps_rot(m) <=
+    eps_max, and m resets at every pick), so shows at levels >= m_min save nothing.
+    Deleting them from a plan keeps every action applicable (insert's precondition
+    holds at m_min) and makes the plan cheaper by their cost 1 - ln eps_rot(m) >= 1,
+    so every optimal plan stays within 0..m_min.
+    """
+    if params.extra_levels is not None:
+        return m_min(params) + params.extra_levels
+    return m_min(params)
 
 
 def _neg_log(x: float) -> float:

@@ -219,7 +219,9 @@ class BeliefState:
         if name == "observe_table":
             if not arms_neutral:
                 return "observe_table needs both arms neutral"
-            return "the table level is at its maximum" if self.k >= bq.k_max(p) else None
+            picks = sum(self.on_table(b.id) for b in self.base.blobs)
+            top = bq.k_max(p, picks)
+            return "the table level is at its maximum" if self.k >= top else None
         if name == "pick":
             (blob,) = args
             if not arms_neutral:

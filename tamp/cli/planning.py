@@ -43,8 +43,9 @@ def add_parsers(sub: SubParsers) -> None:
     b = sub.add_parser(
         "belief",
         help="print the belief quantities of an instance",
-        description="Print k_min, m_min, the decision threshold (1+zeta)/2 and, per blob, "
-        "the match probabilities P(M) and normalised entropy eta.",
+        description="Print k_min, m_min, the derived k_max and m_max (the levels the "
+        "encodings contain), the decision threshold (1+zeta)/2 and, per blob, the match "
+        "probabilities P(M) and normalised entropy eta.",
     )
     b.add_argument("instance", type=Path, help="instance JSON file")
     b.set_defaults(run=run_belief)
@@ -70,15 +71,17 @@ def add_parsers(sub: SubParsers) -> None:
     e = sub.add_parser(
         "export",
         help="write the PDDL and HDDL files of an instance",
-        description="Write domain.pddl, problem.pddl (classical, integer costs scaled by "
-        "10^6 so every planner reads them) and domain.hddl, problem.hddl (the HTN); with "
-        "--examples, the files of the shipped examples (domains/shape_sorter/).",
+        description="Write domain.pddl, problem.pddl (classical) and domain.hddl, "
+        "problem.hddl (the HTN); with --examples, the files of the shipped examples "
+        "(domains/shape_sorter/). The default cost flavour, constant, is what Fast Downward "
+        "and strict PDDL parsers both accept.",
     )
     e.add_argument("instance", type=Path, nargs="?", default=None, help="instance JSON file")
     e.add_argument("-o", "--output", type=Path, required=True, help="output directory")
     e.add_argument(
-        "--costs", choices=("integer", "real"), default="integer",
-        help="cost constants: integer (scaled by 10^6, default) or real",
+        "--costs", choices=("constant", "integer", "real"), default="constant",
+        help="constant: one constant integer cost per action (default); integer: static "
+        "cost functions, scaled per instance; real: real costs to 10 significant digits",
     )  # fmt: skip
     e.add_argument(
         "--examples", action="store_true",
@@ -114,9 +117,12 @@ def run_belief(args: argparse.Namespace) -> int:
         sharpen,
     )
     from tamp.domain.instance import load
+    from tamp.encodings.classical import level_bounds
 
     inst = load(args.instance)
     p = inst.params
+    lv = level_bounds(inst)
+    how = "derived" if p.extra_levels is None else f"capped by extra_levels = {p.extra_levels}"
     committed = [(inst.blob_index(b), inst.shape_index(s)) for b, s in inst.init.committed]
     P = match_probabilities(sharpen(inst.S, p.p), committed)
     threshold = decision_threshold(p)
@@ -124,6 +130,7 @@ def run_belief(args: argparse.Namespace) -> int:
     print(
         f"k_min = {k_min(p)}  m_min = {m_min(p)}  decision threshold (1+zeta)/2 = {threshold:.4f}"
     )
+    print(f"k_max = {lv.k_max}  m_max = {lv.m_max}  ({how}, rho = {p.rho:g})")
     width = max(len(s.id) for s in inst.shapes)
     print(f"{'blob':6}{'colour':8}{'eta':>7}  decision  " + "  ".join(
         f"{s.id:>{width}}" for s in inst.shapes))  # fmt: skip

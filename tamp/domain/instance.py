@@ -286,7 +286,7 @@ def _params(x: Any) -> Params:
         if key == "feedback_guess":
             kwargs[key] = _str(value, where)
         elif key == "extra_levels":
-            kwargs[key] = _int(value, where)
+            kwargs[key] = None if value is None else _int(value, where)
         elif key == "sigma0" and value is None:
             kwargs[key] = None
         else:
@@ -408,7 +408,11 @@ def _validate_params(p: Params) -> None:
         ("zeta", 0 <= p.zeta <= 1, "must lie in [0, 1]"),
         ("rho", p.rho >= 0, "must be non-negative"),
         ("p", p.p >= 1, "must be at least 1"),
-        ("extra_levels", 0 <= p.extra_levels <= 50, "must lie in [0, 50]"),
+        (
+            "extra_levels",
+            p.extra_levels is None or 0 <= p.extra_levels <= 50,
+            "must be null or lie in [0, 50]",
+        ),
         ("feedback_guess", p.feedback_guess in ("ml", "any"), "must be 'ml' or 'any'"),
     ]
     for name, ok, message in checks:

@@ -21,7 +21,9 @@ class Params:
     rotation observation (deg); sigma0: prior std of positions (None: infinite prior);
     b_min: least similarity for inserting without asking; zeta: feedback cost knob;
     rho: weight of the grasp risk in the pick cost; p: similarity sharpening exponent;
-    extra_levels: belief levels beyond k_min and m_min the planner may reach;
+    extra_levels: None (the default) lets the planner reach every belief level an
+    optimal plan can need (levels.k_max and m_max derive them per instance); a number
+    caps the levels at k_min + extra_levels and m_min + extra_levels instead;
     feedback_guess: which answer the determinised receive_feedback assumes.
     """
 
@@ -35,5 +37,5 @@ class Params:
     zeta: float = 0.5
     rho: float = 1.0
     p: float = 4.0
-    extra_levels: int = 2
+    extra_levels: int | None = None
     feedback_guess: FeedbackGuess = "ml"

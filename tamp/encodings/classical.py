@@ -12,10 +12,10 @@ UP engine can take it:
   and every fluent is false by default, so only true facts are written out.
 
 Costs come in four flavours: ``real`` (exact floats as Fractions; the validated,
-reported cost), ``integer`` (scaled by ``COST_SCALE`` and rounded, for Fast Downward
-and SymK, which take only integer costs), ``constant`` (integer, and compiled into
-one constant-cost action per cost level, for Aries: see split.py) and ``none`` (no
-metric, for the cost-blind planners).
+reported cost), ``integer`` (scaled by the instance's ``cost_scale`` and rounded, for
+Fast Downward and SymK, which take only integer costs: see costs.py), ``constant``
+(integer, and compiled into one constant-cost action per cost level, for Aries and the
+exported PDDL: see split.py) and ``none`` (no metric, for the cost-blind planners).
 """
 
 from __future__ import annotations
@@ -36,7 +36,7 @@ from unified_planning.shortcuts import BoolType, IntType, RealType, UserType
 from tamp.belief import levels
 from tamp.domain.instance import Instance
 from tamp.encodings.contexts import belief_graph
-from tamp.encodings.costs import CostMode, CostWriter
+from tamp.encodings.costs import CostMode, CostWriter, cost_scale
 from tamp.encodings.split import split_costs
 
 PICKER_TARGETS = ("neutral", "show")
@@ -57,26 +57,32 @@ class Levels:
 
 
 def level_bounds(inst: Instance) -> Levels:
+    """The levels an optimal plan can need from the instance's start (levels.k_max)."""
     p = inst.params
     k0, m0 = inst.init.table_observations, inst.init.rotation_observations
+    picks = inst.n - (inst.init.holding is not None)
     return Levels(
-        k_max=max(levels.k_max(p), k0),
+        k_max=max(levels.k_max(p, picks), k0),
         m_max=max(levels.m_max(p), m0),
         k0=k0,
         m0=m0,
     )
 
 
-def build_domain(problem: Problem, inst: Instance, mode: CostMode) -> dict[str, Fluent]:
+def build_domain(
+    problem: Problem, inst: Instance, mode: CostMode, digits: int | None = None
+) -> dict[str, Fluent]:
     """Add the types, fluents, objects, actions, initial state and metric of ``inst``.
 
     Shared by the classical and the HTN encodings, so both use the same primitives.
+    ``digits``: round real costs to that many significant digits (for written files).
     Returns the fluents by name (the HTN encoding refers to some of them).
     """
     graph = belief_graph(inst)
     lv = level_bounds(inst)
     p = inst.params
-    cost = CostWriter(mode)
+    scale = cost_scale(inst) if mode in ("integer", "constant") else 1
+    cost = CostWriter(mode, scale, digits)
     number = IntType() if mode in ("integer", "constant") else RealType()
 
     robot, pose, blob, shape = (UserType(t) for t in ("robot", "pose", "blob", "shape"))
@@ -366,11 +372,14 @@ def build_domain(problem: Problem, inst: Instance, mode: CostMode) -> dict[str, 
     return {f.name: f for f in problem.fluents}
 
 
-def encode_classical(inst: Instance, mode: CostMode = "real") -> Problem:
-    """The classical planning problem of ``inst`` (goal: every blob inserted)."""
-    # One name for every instance, so all instances share one domain.pddl.
+def encode_classical(inst: Instance, mode: CostMode = "real", digits: int | None = None) -> Problem:
+    """The classical planning problem of ``inst`` (goal: every blob inserted).
+
+    ``digits``: round real costs to that many significant digits (for written files).
+    """
+    # One name for every instance, so the files of every instance name one domain.
     problem = Problem("shape_sorter")
-    build_domain(problem, inst, mode)
+    build_domain(problem, inst, mode, digits)
     if mode == "constant":
         split_costs(problem)
     return problem

@@ -1,7 +1,19 @@
-"""Write an instance's encodings as PDDL (classical) and HDDL (HTN) files."""
+"""Write an instance's encodings as PDDL (classical) and HDDL (HTN) files.
+
+The default flavour, ``constant``, is the one outside tools accept: every action has a
+constant integer cost (one copy per cost level, split.py), and the only function is
+``(total-cost) - number``, so the files are plain STRIPS with ``:action-costs`` and
+``:equality``. Fast Downward takes that and so does the strict PyPI ``pddl`` parser,
+which counts any other function (``observe_cost ?k``) as a numeric fluent. The domain
+then names the instance's level and step objects as constants, so it is written per
+instance. ``integer`` keeps the static cost functions (Fast Downward reads them, strict
+parsers do not); ``real`` writes the real costs to 10 significant digits, exactly as
+UP's writer prints them.
+"""
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import Literal
 
@@ -10,16 +22,18 @@ from unified_planning.io import PDDLWriter
 from tamp.domain.examples import EXAMPLES, example
 from tamp.domain.instance import Instance, dumps
 from tamp.encodings.classical import encode_classical
+from tamp.encodings.costs import PDDL_DIGITS
 from tamp.encodings.htn import encode_htn
 from tamp.errors import TampError
 
+ExportCosts = Literal["constant", "integer", "real"]
+EXPORT_COSTS: tuple[ExportCosts, ...] = ("constant", "integer", "real")
 
-def export(
-    inst: Instance, out_dir: str | Path, costs: Literal["integer", "real"] = "integer"
-) -> list[Path]:
+
+def export(inst: Instance, out_dir: str | Path, costs: ExportCosts = "constant") -> list[Path]:
     """Write domain.pddl, problem.pddl, domain.hddl and problem.hddl into ``out_dir``.
 
-    Integer costs (scaled by 10^6) by default: Fast Downward and SymK read only those.
+    Integer costs are scaled by the instance's ``cost_scale`` (costs.py).
     Files are written to temporary names and renamed, so a failure leaves none half-done.
     """
     out = Path(out_dir)
@@ -35,16 +49,22 @@ def export(
     return [final for _, final in paths]
 
 
-def pddl_texts(inst: Instance, costs: Literal["integer", "real"] = "integer") -> dict[str, str]:
+def pddl_texts(inst: Instance, costs: ExportCosts = "constant") -> dict[str, str]:
     """The four files' contents by file name."""
-    classical = PDDLWriter(encode_classical(inst, costs))
-    htn = PDDLWriter(encode_htn(inst, costs))
+    digits = PDDL_DIGITS if costs == "real" else None
+    classical = PDDLWriter(encode_classical(inst, costs, digits))
+    htn = PDDLWriter(encode_htn(inst, costs, digits))
     return {
-        "domain.pddl": _sorted_constants(classical.get_domain()),
+        "domain.pddl": _typed_total_cost(_sorted_constants(classical.get_domain())),
         "problem.pddl": classical.get_problem(),
-        "domain.hddl": _sorted_constants(htn.get_domain()),
+        "domain.hddl": _typed_total_cost(_sorted_constants(htn.get_domain())),
         "problem.hddl": htn.get_problem(),
     }
+
+
+def _typed_total_cost(domain: str) -> str:
+    """Declare ``(total-cost) - number``, as PDDL 3.1 writes it (UP leaves it untyped)."""
+    return re.sub(r"^(\s*)\(total-cost\)$", r"\1(total-cost) - number", domain, flags=re.M)
 
 
 def _sorted_constants(domain: str) -> str:
@@ -68,16 +88,16 @@ def _sorted_constants(domain: str) -> str:
 
 
 def example_files(name: str) -> dict[str, str]:
-    """The committed files of one example: JSON, classical problem, HTN domain and problem.
+    """The committed files of one example: JSON, classical and HTN domain and problem.
 
-    The classical domain is the same for every instance (``domain.pddl``); the HTN
-    domain is instance-specific (its methods are unrolled per level and per piece, so
-    that it is not recursive), hence one ``NAME-domain.hddl`` per problem.
+    Both domains are instance-specific (constant costs name the instance's levels and
+    steps; the HTN's methods are unrolled per level and per piece, so that it is not
+    recursive), hence one ``NAME-domain.pddl`` and ``NAME-domain.hddl`` per problem.
     """
     inst = example(name)
     texts = pddl_texts(inst)
     return {
-        "domain.pddl": texts["domain.pddl"],
+        f"{name}-domain.pddl": texts["domain.pddl"],
         f"{name}.json": dumps(inst),
         f"{name}.pddl": texts["problem.pddl"],
         f"{name}-domain.hddl": texts["domain.hddl"],

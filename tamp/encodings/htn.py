@@ -31,10 +31,15 @@ from tamp.encodings.costs import CostMode
 from tamp.encodings.split import split_costs, wrap_in_tasks
 
 
-def encode_htn(inst: Instance, mode: CostMode = "real") -> HierarchicalProblem:
-    """The HTN problem of ``inst``: the task insert_all over the classical primitives."""
+def encode_htn(
+    inst: Instance, mode: CostMode = "real", digits: int | None = None
+) -> HierarchicalProblem:
+    """The HTN problem of ``inst``: the task insert_all over the classical primitives.
+
+    ``digits``: round real costs to that many significant digits (for written files).
+    """
     problem = HierarchicalProblem("shape_sorter_htn")
-    build_domain(problem, inst, mode)
+    build_domain(problem, inst, mode, digits)
     # The task network decides what is inserted; the goal would only repeat it.
     problem.clear_goals()
     wrapped = wrap_in_tasks(problem, split_costs(problem)) if mode == "constant" else {}

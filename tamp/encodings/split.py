@@ -8,13 +8,18 @@ static function of one parameter. Each such action ``a(.., x, ..)`` becomes one 
 so mapping a plan back is only dropping the ``__o`` suffix (``original_name``).
 In an HTN, each split action is wrapped in a task ``do_a`` with one method per copy,
 and the methods that used ``a`` use ``do_a`` instead.
+
+The cost functions themselves are then dropped: a static function that no action reads
+is still a numeric fluent to a strict PDDL reader (it would need ``:numeric-fluents``,
+which Fast Downward refuses), while ``(total-cost)`` with constant increases is plain
+``:action-costs``, which both accept.
 """
 
 from __future__ import annotations
 
 from collections import OrderedDict
 
-from unified_planning.model import Action, InstantaneousAction, Problem
+from unified_planning.model import Action, Fluent, InstantaneousAction, Problem
 from unified_planning.model.htn import HierarchicalProblem, Method, Task
 from unified_planning.model.metrics import MinimizeActionCosts
 from unified_planning.shortcuts import Equals
@@ -66,7 +71,22 @@ def split_costs(problem: Problem) -> dict[str, list[InstantaneousAction]]:
             new_costs[b] = value
             copies.setdefault(a.name, []).append(b)
     problem.add_quality_metric(MinimizeActionCosts(new_costs))  # type: ignore[arg-type]
+    _drop_fluents(
+        problem, {c.fluent() for c in costs.values() if c is not None and c.is_fluent_exp()}
+    )
     return copies
+
+
+def _drop_fluents(problem: Problem, gone: set[Fluent]) -> None:
+    """Remove fluents that nothing reads any more, with their initial values."""
+    keep = [(f, problem.fluents_defaults.get(f)) for f in problem.fluents if f not in gone]
+    problem.clear_fluents()
+    for f, default in keep:
+        problem.add_fluent(f, default_initial_value=default)
+    # UP has no call to forget initial values; explicit_initial_values is its own table.
+    values = problem.explicit_initial_values
+    for key in [k for k in values if k.fluent() in gone]:
+        del values[key]
 
 
 def wrap_in_tasks(

@@ -31,8 +31,8 @@ DEFAULTS = Params()
 def test_default_levels() -> None:
     assert k_min(DEFAULTS) == 8
     assert m_min(DEFAULTS) == 4
-    assert k_max(DEFAULTS) == 10
-    assert m_max(DEFAULTS) == 6
+    assert k_max(DEFAULTS) == 8  # rho = 1: no observation beyond k_min pays for itself
+    assert m_max(DEFAULTS) == 4  # nothing depends on m beyond insert's eps_rot <= eps_max
     assert eps_xyz(7, DEFAULTS) > DEFAULTS.eps_max >= eps_xyz(8, DEFAULTS)
     assert eps_rot(3, DEFAULTS) > DEFAULTS.eps_max >= eps_rot(4, DEFAULTS)
 
@@ -73,6 +73,33 @@ def test_stricter_tolerance_needs_more_levels() -> None:
     assert k_min(strict) > k_min(DEFAULTS)
     assert m_min(strict) > m_min(DEFAULTS)
     assert k_max(strict) == k_min(strict)
+
+
+def test_k_max_grows_with_rho_and_picks() -> None:
+    by_rho = [k_max(dataclasses.replace(DEFAULTS, rho=r), 2) for r in (1, 100, 1000, 3000)]
+    assert by_rho == sorted(by_rho) and by_rho[0] == 8 and by_rho[-1] > by_rho[0]
+    risky = dataclasses.replace(DEFAULTS, rho=1000.0)
+    assert k_max(risky, 1) <= k_max(risky, 2) <= k_max(risky, 10)
+
+
+@pytest.mark.parametrize("rho", [0.0, 1.0, 100.0, 1000.0, 3000.0, 1e6])
+@pytest.mark.parametrize("picks", [0, 1, 3, 10])
+def test_k_max_is_the_first_level_where_observing_cannot_pay(rho: float, picks: int) -> None:
+    p = dataclasses.replace(DEFAULTS, rho=rho)
+    k = k_max(p, picks)
+
+    def pays(j: int) -> bool:  # an observation at j costs less than what it could save
+        return cost_observe_table(j, p) < picks * (cost_pick(j, p) - 1) * (1 - 1e-12)
+
+    assert k >= k_min(p)
+    assert not pays(k)
+    assert k == k_min(p) or pays(k - 1)
+
+
+def test_extra_levels_is_an_explicit_cap() -> None:
+    capped = dataclasses.replace(DEFAULTS, rho=3000.0, extra_levels=1)
+    assert k_max(capped, 10) == k_min(capped) + 1
+    assert m_max(capped) == m_min(capped) + 1
 
 
 def test_unreachable_level_raises() -> None:
