@@ -1,8 +1,8 @@
 <?xml version="1.0"?>
 <!--
-  Barrett WAM, 7 DOF: our own model, written from shared/spec/scene-facts.md.
+  Barrett WAM, 7 DOF: our own model, written from docs/scene.md.
   Kinematics: the URDF joint origins of section 1 (equal to the standard DH table;
-  tests/test_sim_models.py checks it). Dynamics: Barrett AC-02 masses, COMs and
+  tests/sim/test_models.py checks it). Dynamics: Barrett AC-02 masses, COMs and
   inertias (section 3). Limits and reflected rotor inertias: section 2 (gear ratio 1,
   the reflected value as rotor inertia). Geometry: primitives of section 4 sizes.
   Frames: wam_base at the bottom of the base plate, straight below the J1 axis;

@@ -1,4 +1,4 @@
-"""Belief quantities of the shape-sorter domain (belief-domain.md section 3)."""
+"""Belief quantities of the shape-sorter domain (docs/domain.md section 3)."""
 
 from tamp.belief.gaussian import (
     angular_difference,

@@ -1,4 +1,4 @@
-"""Belief levels and action costs of the determinised domain (belief-domain.md 3-4).
+"""Belief levels and action costs of the determinised domain (docs/domain.md 3-4).
 
 Position levels k count table observations (4.4, 4.10); rotation levels m count show
 observations of the held piece, whose rotation prior is always infinite (4.7).

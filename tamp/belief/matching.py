@@ -2,7 +2,7 @@
 
 Thesis equation 5.2 (sharpening), Algorithm 1 (matrix scaling, 4.13-4.17), Algorithm 4
 (update after a match, with the thesis's column typo fixed) and 4.19-4.21 (entropies);
-P(M) as belief-domain.md section 3 defines it.
+P(M) as docs/domain.md section 3 defines it.
 """
 
 from __future__ import annotations
@@ -131,7 +131,7 @@ def _check_pairs(pairs: Iterable[tuple[int, int]], n: int) -> list[tuple[int, in
 
 
 def match_probabilities(B: ArrayLike, committed: Iterable[tuple[int, int]] = ()) -> FloatArray:
-    """P(M) for the committed pairs M (belief-domain.md section 3).
+    """P(M) for the committed pairs M (docs/domain.md section 3).
 
     Committed rows are unit vectors at their shape, committed columns are zero
     elsewhere, and the uncommitted block is the Sinkhorn scaling of (sharpened) B

@@ -1,7 +1,7 @@
 """The live belief of an episode: what the executive knows and plans from.
 
 Positions: one fused centroid per blob (4.6) and the table level k, whose variance
-follows the closed form of belief-domain.md section 3 (all blobs on the table are
+follows the closed form of docs/domain.md section 3 (all blobs on the table are
 observed together, so they share it). Rotation of the held piece: the show
 observations since the pick and the level m; the estimate is their cyclic fusion
 (4.12) over the symmetry period of the blob's most likely shape (the shape itself is
@@ -208,7 +208,7 @@ class BeliefState:
     # ------------------------------------------------------------------ preconditions
 
     def check(self, action: DomainAction) -> str | None:
-        """Why the action's precondition (belief-domain.md section 4) fails now, or None."""
+        """Why the action's precondition (docs/domain.md section 4) fails now, or None."""
         p = self.base.params
         name, args = action.name, action.args
         arms_neutral = self.picker == "neutral" and self.catcher == "neutral"

@@ -1,4 +1,4 @@
-"""The actions of the shape-sorter domain (belief-domain.md section 4), as a robot does them.
+"""The actions of the shape-sorter domain (docs/domain.md section 4), as a robot does them.
 
 ``observe_table``, ``pick(d1)``, ``assume_pose(catcher, cavity:star5)``, ...: the printed
 form is what plans, logs and the CLI show; ``parse_action`` reads it back.

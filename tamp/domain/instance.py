@@ -1,4 +1,4 @@
-"""Problem instances: the JSON contract of belief-domain.md section 2.
+"""Problem instances: the JSON contract of docs/domain.md section 2.
 
 An ``Instance`` is frozen and fully validated on construction from JSON: every bad
 input raises one ``InstanceError`` naming the field and the value, and nothing is
@@ -25,7 +25,7 @@ from tamp.domain.params import Params
 from tamp.domain.shapes import COLOURS, SHAPES
 from tamp.errors import InstanceError
 
-# The contract fixes the shapes and their colours (belief-domain.md section 1).
+# The contract fixes the shapes and their colours (docs/domain.md section 1).
 SHAPE_COLOURS: Mapping[str, str] = MappingProxyType({s.id: s.colour for s in SHAPES})
 PICKER_POSES = ("neutral", "show", "overtable", "oversphere")
 # Ids become PDDL object names, so they must be plain identifiers that cannot clash.

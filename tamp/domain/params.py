@@ -1,4 +1,4 @@
-"""The belief-space parameters of an instance (belief-domain.md section 2)."""
+"""The belief-space parameters of an instance (docs/domain.md section 2)."""
 
 from __future__ import annotations
 

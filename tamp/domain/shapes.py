@@ -1,7 +1,7 @@
 """The ten shape-sorter shapes: the single definition of every outline, colour and symmetry.
 
 Piece meshes, cavity decals and perception templates all read their outlines from here, so
-the three can never disagree (scene-facts section 6). Each outline is normalised: its area
+the three can never disagree (docs/scene.md section 6). Each outline is normalised: its area
 centroid is at the origin, its farthest vertex lies exactly on the unit circle, and its
 vertices run counter-clockwise with no repeated closing vertex.
 """
@@ -151,7 +151,7 @@ SHAPES: tuple[Shape, ...] = (
     Shape("triangle", "green", 3, _normalise(_regular(3))),
     Shape("hexagon", "green", 6, _normalise(_regular(6))),
 )
-"""The ten shapes in a fixed order (grouped by colour, as in belief-domain section 1)."""
+"""The ten shapes in a fixed order (grouped by colour, as in docs/domain.md section 1)."""
 
 SHAPE_IDS: tuple[str, ...] = tuple(s.id for s in SHAPES)
 

@@ -27,7 +27,7 @@ Every off-diagonal value is far above 0, so no template is ever ruled out by its
 alone: the blue trio is genuinely confusable (trapezium / trapezoid most of all), and the
 pentagon ranks trapezium above trapezoid, as the thesis measured on a real pentagon blob
 (0.92 / 0.82 / 0.68; not directly comparable: a real blob against templates scaled to equal
-area, where we scale outlines to circumradius 1 per scene-facts section 6). This
+area, where we scale outlines to circumradius 1 per docs/scene.md section 6). This
 "benevolence" is why the thesis sharpens similarities with an exponent p (eq. 5.2,
 ``tamp.domain.params``).
 """

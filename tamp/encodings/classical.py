@@ -1,6 +1,6 @@
 """Instance -> Unified Planning classical Problem with action costs.
 
-The determinised belief domain of belief-domain.md section 4, written so that every
+The determinised belief domain of docs/domain.md section 4, written so that every
 UP engine can take it:
 
 - belief levels k and m are ordered level objects (``k0 .. kK``, ``m0 .. mM``) linked

@@ -1,4 +1,4 @@
-"""Between encoded action instances and the domain's actions (belief-domain.md section 4).
+"""Between encoded action instances and the domain's actions (docs/domain.md section 4).
 
 An encoded action carries bookkeeping parameters (belief levels, contexts, steps,
 the pose it leaves); the domain action is what a robot or the executive does:

@@ -1,8 +1,8 @@
 """The planner registry: one table from our names to UP engines and what they can do.
 
 The CLI's ``--planner`` choices, the benchmarks and the parametrised tests all read
-this table, so adding a planner is one entry. Capabilities are the measured ones of
-api-capabilities.md, not the engines' own claims (which are sometimes wrong).
+this table, so adding a planner is one entry. Capabilities are the ones we measured
+(bench/results/planners.md), not the engines' own claims (which are sometimes wrong).
 """
 
 from __future__ import annotations

@@ -72,7 +72,7 @@ class PiecePose:
 
 @dataclass(frozen=True)
 class CameraParams:
-    """The Kinect's colour/depth camera (scene-facts section 5); fov is horizontal."""
+    """The Kinect's colour/depth camera (docs/scene.md section 5); fov is horizontal."""
 
     enabled: bool = True
     width: int = 640

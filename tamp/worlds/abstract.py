@@ -1,4 +1,4 @@
-"""A world that samples the stochastic model of belief-domain.md section 5 from the truth.
+"""A world that samples the stochastic model of docs/domain.md section 5 from the truth.
 
 Cheap enough for Monte Carlo evaluation of thousands of episodes. Each kind of chance
 (table noise, show noise, grasps, the user) draws from its own stream of one seed,

@@ -1,7 +1,7 @@
 """What the executive needs from a world: observe the table, execute a domain action.
 
 The same ``World`` protocol serves the abstract world (which samples the stochastic
-model of belief-domain.md section 5) and a physical simulation; the executive never
+model of docs/domain.md section 5) and a physical simulation; the executive never
 reads a world's truth, only the ``Outcome`` of what it did.
 """
 

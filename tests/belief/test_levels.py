@@ -110,7 +110,7 @@ def test_decision_threshold_is_cost_break_even() -> None:
 
 
 def test_reference_cost_one_blob_feedback_forced() -> None:
-    """belief-domain.md section 4: one green blob, S = [[0.45]]: 33.6754."""
+    """docs/domain.md section 4: one green blob, S = [[0.45]]: 33.6754."""
     p = DEFAULTS
     total = (
         sum(cost_observe_table(k, p) for k in range(k_min(p)))

@@ -1,4 +1,4 @@
-"""The instance JSON contract of belief-domain.md section 2: every bad input is refused
+"""The instance JSON contract of docs/domain.md section 2: every bad input is refused
 with one InstanceError naming the field, and nothing is half-loaded."""
 
 from __future__ import annotations
@@ -258,7 +258,7 @@ def test_defaults_applied_when_omitted() -> None:
     inst = from_dict(d)
     assert inst.params == Params()
     assert inst.init == Init()
-    # The spec's defaults (belief-domain.md section 2).
+    # The spec's defaults (docs/domain.md section 2).
     p = inst.params
     assert (p.delta, p.alpha_deg, p.eps_max, p.sigma_obs, p.nu_obs_deg) == (
         0.005,

@@ -1,4 +1,4 @@
-"""The ten outlines match scene-facts section 6 and belief-domain section 1."""
+"""The ten outlines match docs/scene.md section 6 and docs/domain.md section 1."""
 
 from __future__ import annotations
 

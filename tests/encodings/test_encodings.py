@@ -1,4 +1,4 @@
-"""The determinised domain's consequences (belief-domain.md section 4), with optimal planners."""
+"""The determinised domain's consequences (docs/domain.md section 4), with optimal planners."""
 
 from __future__ import annotations
 

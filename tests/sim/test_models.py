@@ -20,7 +20,7 @@ from tamp.domain.shapes import CAVITY_SCALE, PIECE_HEIGHT, PIECE_MASS, SHAPES, S
 from tamp.sim import models
 from tamp.sim.models import MODELS_DIR, make_parser
 
-DH = [  # alpha, a, d (theta offsets are all zero): scene-facts section 1
+DH = [  # alpha, a, d (theta offsets are all zero): docs/scene.md section 1
     (-math.pi / 2, 0.0, 0.0),
     (math.pi / 2, 0.0, 0.0),
     (-math.pi / 2, 0.045, 0.55),
