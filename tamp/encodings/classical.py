@@ -11,16 +11,16 @@ UP engine can take it:
 - no negative preconditions, disjunctions or quantifiers (pyperplan is STRIPS only),
   and every fluent is false by default, so only true facts are written out.
 
-Costs come in four flavours: ``real`` (exact floats as Fractions; the validated,
-reported cost), ``integer`` (scaled by ``COST_SCALE`` and rounded, for Fast Downward
-and SymK, which take only integer costs), ``constant`` (integer, and compiled into
-one constant-cost action per cost level, for Aries: see split.py) and ``none`` (no
-metric, for the cost-blind planners).
+``build_domain`` declares everything in named steps (fluents, objects, static facts,
+the initial state, the actions) and returns the ``Vocabulary`` that the HTN encoding
+builds its tasks and methods on. Costs come in the flavours of ``costs.py``.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
+from types import MappingProxyType
 
 from unified_planning.model import (
     Fluent,
@@ -31,18 +31,22 @@ from unified_planning.model import (
 )
 from unified_planning.model.expression import Expression
 from unified_planning.model.metrics import MinimizeActionCosts
+from unified_planning.model.types import Type
 from unified_planning.shortcuts import BoolType, IntType, RealType, UserType
 
 from tamp.belief import levels
 from tamp.domain.instance import Instance
-from tamp.encodings.contexts import belief_graph
+from tamp.encodings.contexts import BeliefGraph, belief_graph
 from tamp.encodings.costs import CostMode, CostWriter
 from tamp.encodings.split import split_costs
 
 PICKER_TARGETS = ("neutral", "show")
+PICKER_POSES = ("neutral", "show", "overtable", "oversphere")
+TYPES = ("robot", "pose", "blob", "shape", "klevel", "mlevel", "context", "step")
 
 
 def cavity(shape: str) -> str:
+    """The PDDL object of the catcher pose that turns ``shape``'s cavity to the picker."""
     return f"cavity_{shape}"
 
 
@@ -67,56 +71,100 @@ def level_bounds(inst: Instance) -> Levels:
     )
 
 
-def build_domain(problem: Problem, inst: Instance, mode: CostMode) -> dict[str, Fluent]:
-    """Add the types, fluents, objects, actions, initial state and metric of ``inst``.
+@dataclass(frozen=True)
+class Vocabulary:
+    """What ``build_domain`` declared: types, fluents, objects and primitive actions by name,
+    and the level bounds. The HTN encoding refers to these instead of looking them up."""
+
+    types: Mapping[str, Type]
+    fluents: Mapping[str, Fluent]
+    objects: Mapping[str, Object]
+    actions: Mapping[str, InstantaneousAction]
+    levels: Levels
+
+
+@dataclass(frozen=True)
+class _Declared:
+    """The parts declared so far, shared by the builders below."""
+
+    problem: Problem
+    inst: Instance
+    graph: BeliefGraph
+    lv: Levels
+    cost: CostWriter
+    types: Mapping[str, Type]
+    f: Mapping[str, Fluent]
+    costs: Mapping[str, Fluent]  # the cost tables; empty without a metric
+    o: Mapping[str, Object]
+
+    def init(self, fact: Expression, value: object = True) -> None:
+        self.problem.set_initial_value(fact, value)  # type: ignore[arg-type]
+
+
+def build_domain(
+    problem: Problem, inst: Instance, mode: CostMode, graph: BeliefGraph | None = None
+) -> Vocabulary:
+    """Declare the types, fluents, objects, actions, initial state and metric of ``inst``.
 
     Shared by the classical and the HTN encodings, so both use the same primitives.
-    Returns the fluents by name (the HTN encoding refers to some of them).
+    ``graph`` is the instance's belief graph when the caller has it already.
     """
-    graph = belief_graph(inst)
+    graph = graph or belief_graph(inst)
+    types = {name: UserType(name) for name in TYPES}
+    f, costs = _fluents(problem, types, mode)
     lv = level_bounds(inst)
-    p = inst.params
-    cost = CostWriter(mode)
-    number = IntType() if mode in ("integer", "constant") else RealType()
-
-    robot, pose, blob, shape = (UserType(t) for t in ("robot", "pose", "blob", "shape"))
-    klevel, mlevel = UserType("klevel"), UserType("mlevel")
-    context, step = UserType("context"), UserType("step")
-
-    def fluent(name: str, **params: object) -> Fluent:
-        f = Fluent(name, BoolType(), **params)  # type: ignore[arg-type]
-        problem.add_fluent(f, default_initial_value=False)
-        return f
-
-    robot_at = fluent("robot_at", r=robot, o=pose)
-    move = fluent("move", r=robot, src=pose, dst=pose)
-    cavity_of = fluent("cavity_of", o=pose, s=shape)
-    k_at, k_next, pick_ok = (
-        fluent("k_at", k=klevel),
-        fluent("k_next", k=klevel, k2=klevel),
-        fluent("pick_ok", k=klevel),
+    o = _objects(problem, inst, types, graph, lv)
+    d = _Declared(problem, inst, graph, lv, CostWriter(mode), types, f, costs, o)
+    _static_facts(d)
+    _initial_state(d)
+    actions = _actions(d, with_metric=mode != "none")
+    return Vocabulary(
+        types=MappingProxyType(types),
+        fluents=MappingProxyType(dict(f)),
+        objects=MappingProxyType(dict(o)),
+        actions=MappingProxyType(actions),
+        levels=lv,
     )
-    m_at, m_next, rot_ok = (
-        fluent("m_at", m=mlevel),
-        fluent("m_next", m=mlevel, m2=mlevel),
-        fluent("rot_ok", m=mlevel),
-    )
-    on_table, holding, inserted = (fluent(n, d=blob) for n in ("on_table", "holding", "inserted"))
-    hand_empty = fluent("hand_empty")
-    committed, cleared = fluent("committed", d=blob, s=shape), fluent("cleared", d=blob, s=shape)
-    ctx = fluent("ctx", c=context)
-    step_from, step_to = (
-        fluent("step_from", t=step, c=context),
-        fluent("step_to", t=step, c=context),
-    )
-    step_blob, step_shape = (
-        fluent("step_blob", t=step, d=blob),
-        fluent("step_shape", t=step, s=shape),
-    )
-    can_insert, can_ask = fluent("can_insert", t=step), fluent("can_ask", t=step)
 
+
+def _fluents(
+    problem: Problem, types: Mapping[str, Type], mode: CostMode
+) -> tuple[dict[str, Fluent], dict[str, Fluent]]:
+    """The state fluents (all false by default) and the cost tables, by name."""
+    robot, pose, blob, shape = (types[t] for t in ("robot", "pose", "blob", "shape"))
+    klevel, mlevel, context, step = (types[t] for t in ("klevel", "mlevel", "context", "step"))
+    signatures: tuple[tuple[str, dict[str, Type]], ...] = (
+        ("robot_at", {"r": robot, "o": pose}),
+        ("move", {"r": robot, "src": pose, "dst": pose}),
+        ("cavity_of", {"o": pose, "s": shape}),
+        ("k_at", {"k": klevel}),
+        ("k_next", {"k": klevel, "k2": klevel}),
+        ("pick_ok", {"k": klevel}),
+        ("m_at", {"m": mlevel}),
+        ("m_next", {"m": mlevel, "m2": mlevel}),
+        ("rot_ok", {"m": mlevel}),
+        ("on_table", {"d": blob}),
+        ("holding", {"d": blob}),
+        ("inserted", {"d": blob}),
+        ("hand_empty", {}),
+        ("committed", {"d": blob, "s": shape}),
+        ("cleared", {"d": blob, "s": shape}),
+        ("ctx", {"c": context}),
+        ("step_from", {"t": step, "c": context}),
+        ("step_to", {"t": step, "c": context}),
+        ("step_blob", {"t": step, "d": blob}),
+        ("step_shape", {"t": step, "s": shape}),
+        ("can_insert", {"t": step}),
+        ("can_ask", {"t": step}),
+    )
+    f: dict[str, Fluent] = {}
+    for name, params in signatures:
+        f[name] = Fluent(name, BoolType(), **params)  # type: ignore[arg-type]
+        problem.add_fluent(f[name], default_initial_value=False)
     costs: dict[str, Fluent] = {}
     if mode != "none":
+        number = IntType() if mode in ("integer", "constant") else RealType()
+        zero = CostWriter(mode)(0.0)
         for name, typ in (
             ("observe_cost", klevel),
             ("pick_cost", klevel),
@@ -125,252 +173,288 @@ def build_domain(problem: Problem, inst: Instance, mode: CostMode) -> dict[str, 
             ("insert_cost", step),
         ):
             costs[name] = Fluent(name, number, x=typ)
-            problem.add_fluent(costs[name], default_initial_value=cost(0.0))
+            problem.add_fluent(costs[name], default_initial_value=zero)
+    return f, costs
 
-    # Objects.
-    def objects(names: list[str], typ: object) -> dict[str, Object]:
-        out = {n: Object(n, typ) for n in names}  # type: ignore[arg-type]
-        problem.add_objects(out.values())
-        return out
 
-    robots = objects(["picker", "catcher"], robot)
-    cavity_shapes = [s.id for s in inst.shapes]
-    if inst.init.catcher.startswith("cavity:") and inst.init.catcher[7:] not in cavity_shapes:
-        cavity_shapes.append(inst.init.catcher[7:])
-    picker_poses = ["neutral", "show", "overtable", "oversphere"]
-    poses = objects(picker_poses + [cavity(s) for s in cavity_shapes], pose)
-    blobs = objects([b.id for b in inst.blobs], blob)
-    shapes = objects([s.id for s in inst.shapes], shape)
-    ks = objects([f"k{i}" for i in range(lv.k_max + 1)], klevel)
-    ms = objects([f"m{i}" for i in range(lv.m_max + 1)], mlevel)
-    ctxs = objects([c.name for c in graph.contexts], context)
-    steps = objects([t.name for t in graph.steps], step)
+def _cavity_shapes(inst: Instance) -> list[str]:
+    """The shapes with a catcher pose: those still to insert, and the one the catcher
+    may be turned to already (a mid-episode start after that piece went in)."""
+    shapes = [s.id for s in inst.shapes]
+    start = inst.init.catcher
+    if start.startswith("cavity:") and start.removeprefix("cavity:") not in shapes:
+        shapes.append(start.removeprefix("cavity:"))
+    return shapes
 
-    # Static facts and cost tables.
-    init = problem.set_initial_value
-    for src in picker_poses:
+
+def _objects(
+    problem: Problem, inst: Instance, types: Mapping[str, Type], graph: BeliefGraph, lv: Levels
+) -> dict[str, Object]:
+    """Every object, by name: arms, poses, blobs, shapes, levels, contexts and steps."""
+    names: tuple[tuple[str, list[str]], ...] = (
+        ("robot", ["picker", "catcher"]),
+        ("pose", [*PICKER_POSES, *(cavity(s) for s in _cavity_shapes(inst))]),
+        ("blob", [b.id for b in inst.blobs]),
+        ("shape", [s.id for s in inst.shapes]),
+        ("klevel", [f"k{i}" for i in range(lv.k_max + 1)]),
+        ("mlevel", [f"m{i}" for i in range(lv.m_max + 1)]),
+        ("context", [c.name for c in graph.contexts]),
+        ("step", [t.name for t in graph.steps]),
+    )
+    out: dict[str, Object] = {}
+    for typ, group in names:
+        objs = [Object(n, types[typ]) for n in group]
+        problem.add_objects(objs)
+        out.update((obj.name, obj) for obj in objs)
+    return out
+
+
+def _static_facts(d: _Declared) -> None:
+    """The arms' moves, the cavities, the level ladders with their costs, and the steps."""
+    f, o, p, cost = d.f, d.o, d.inst.params, d.cost
+    for src in PICKER_POSES:
         for dst in PICKER_TARGETS:
             if src != dst:
-                init(move(robots["picker"], poses[src], poses[dst]), True)
-    catcher_poses = ["neutral"] + [cavity(s) for s in cavity_shapes]
+                d.init(f["move"](o["picker"], o[src], o[dst]))
+    shapes = {s.id for s in d.inst.shapes}
+    catcher_poses = ["neutral"] + [cavity(s) for s in _cavity_shapes(d.inst)]
     for src in catcher_poses:
         for dst in catcher_poses:
-            if src != dst and (dst == "neutral" or dst[7:] in shapes):
-                init(move(robots["catcher"], poses[src], poses[dst]), True)
-    for s in shapes:
-        init(cavity_of(poses[cavity(s)], shapes[s]), True)
-    for i in range(lv.k_max + 1):
-        k = ks[f"k{i}"]
-        if i < lv.k_max:
-            init(k_next(k, ks[f"k{i + 1}"]), True)
-        eps = levels.eps_xyz(i, p)
-        if eps <= p.eps_max:
-            init(pick_ok(k), True)
-            if costs:
-                init(costs["pick_cost"](k), cost(levels.cost_pick(i, p)))
-        if costs and i < lv.k_max:
-            init(costs["observe_cost"](k), cost(levels.cost_observe_table(i, p)))
-    for i in range(lv.m_max + 1):
-        m = ms[f"m{i}"]
-        if i < lv.m_max:
-            init(m_next(m, ms[f"m{i + 1}"]), True)
-            if costs:
-                init(costs["show_cost"](m), cost(levels.cost_show_blob(i, p)))
+            if src != dst and (dst == "neutral" or dst.removeprefix("cavity_") in shapes):
+                d.init(f["move"](o["catcher"], o[src], o[dst]))
+    for s in d.inst.shapes:
+        d.init(f["cavity_of"](o[cavity(s.id)], o[s.id]))
+    for i in range(d.lv.k_max + 1):
+        k = o[f"k{i}"]
+        if i < d.lv.k_max:
+            d.init(f["k_next"](k, o[f"k{i + 1}"]))
+        if levels.eps_xyz(i, p) <= p.eps_max:
+            d.init(f["pick_ok"](k))
+            if d.costs:
+                d.init(d.costs["pick_cost"](k), cost(levels.cost_pick(i, p)))
+        if d.costs and i < d.lv.k_max:
+            d.init(d.costs["observe_cost"](k), cost(levels.cost_observe_table(i, p)))
+    for i in range(d.lv.m_max + 1):
+        m = o[f"m{i}"]
+        if i < d.lv.m_max:
+            d.init(f["m_next"](m, o[f"m{i + 1}"]))
+            if d.costs:
+                d.init(d.costs["show_cost"](m), cost(levels.cost_show_blob(i, p)))
         if levels.eps_rot(i, p) <= p.eps_max:
-            init(rot_ok(m), True)
-    for t in graph.steps:
-        obj = steps[t.name]
-        init(step_from(obj, ctxs[t.src]), True)
-        init(step_to(obj, ctxs[t.dst]), True)
-        init(step_blob(obj, blobs[t.blob]), True)
-        init(step_shape(obj, shapes[t.shape]), True)
+            d.init(f["rot_ok"](m))
+    for t in d.graph.steps:
+        step = o[t.name]
+        d.init(f["step_from"](step, o[t.src]))
+        d.init(f["step_to"](step, o[t.dst]))
+        d.init(f["step_blob"](step, o[t.blob]))
+        d.init(f["step_shape"](step, o[t.shape]))
         if t.insertable:
-            init(can_insert(obj), True)
-            if costs:
-                init(costs["insert_cost"](obj), cost(levels.cost_insert(t.eta)))
+            d.init(f["can_insert"](step))
+            if d.costs:
+                d.init(d.costs["insert_cost"](step), cost(levels.cost_insert(t.eta)))
         if t.askable:
-            init(can_ask(obj), True)
-            if costs:
-                init(costs["ask_cost"](obj), cost(levels.cost_receive_feedback(t.eta, p)))
+            d.init(f["can_ask"](step))
+            if d.costs:
+                d.init(d.costs["ask_cost"](step), cost(levels.cost_receive_feedback(t.eta, p)))
 
-    # The dynamic initial state.
-    st = inst.init
-    init(robot_at(robots["picker"], poses[st.picker]), True)
-    catcher_pose = "neutral" if st.catcher == "neutral" else cavity(st.catcher[7:])
-    init(robot_at(robots["catcher"], poses[catcher_pose]), True)
-    init(k_at(ks[f"k{lv.k0}"]), True)
-    init(m_at(ms[f"m{lv.m0}"]), True)
-    for b in inst.blobs:
-        init((holding if b.id == st.holding else on_table)(blobs[b.id]), True)
+
+def _initial_state(d: _Declared) -> None:
+    """Where the arms, levels, blobs and contexts are now, and the goal."""
+    f, o, st = d.f, d.o, d.inst.init
+    d.init(f["robot_at"](o["picker"], o[st.picker]))
+    catcher = "neutral" if st.catcher == "neutral" else cavity(st.catcher.removeprefix("cavity:"))
+    d.init(f["robot_at"](o["catcher"], o[catcher]))
+    d.init(f["k_at"](o[f"k{d.lv.k0}"]))
+    d.init(f["m_at"](o[f"m{d.lv.m0}"]))
+    for b in d.inst.blobs:
+        d.init((f["holding"] if b.id == st.holding else f["on_table"])(o[b.id]))
     if st.holding is None:
-        init(hand_empty(), True)
-    for name in graph.initial:
-        init(ctx(ctxs[name]), True)
+        d.init(f["hand_empty"]())
+    for name in d.graph.initial:
+        d.init(f["ctx"](o[name]))
     for b_id, s_id in st.committed:
-        init(committed(blobs[b_id], shapes[s_id]), True)
+        d.init(f["committed"](o[b_id], o[s_id]))
     confirmed = set(st.confirmed)
-    S = inst.S
-    for i, bl in enumerate(inst.blobs):
-        for j, sh in enumerate(inst.shapes):
-            if S[i, j] > p.b_min or (bl.id, sh.id) in confirmed:
-                init(cleared(blobs[bl.id], shapes[sh.id]), True)
-    for bl in inst.blobs:
-        problem.add_goal(inserted(blobs[bl.id]))
+    S, b_min = d.inst.S, d.inst.params.b_min
+    for i, bl in enumerate(d.inst.blobs):
+        for j, sh in enumerate(d.inst.shapes):
+            if S[i, j] > b_min or (bl.id, sh.id) in confirmed:
+                d.init(f["cleared"](o[bl.id], o[sh.id]))
+    for bl in d.inst.blobs:
+        d.problem.add_goal(f["inserted"](o[bl.id]))
 
-    # Actions.
-    picker, catcher = robots["picker"], robots["catcher"]
-    neutral = poses["neutral"]
-    action_costs: dict[InstantaneousAction, Expression] = {}
 
-    def action(name: str, **params: object) -> InstantaneousAction:
+def _actions(d: _Declared, with_metric: bool) -> dict[str, InstantaneousAction]:
+    """The seven primitive actions and, with a metric, their costs."""
+    f, o, t, costs = d.f, d.o, d.types, d.costs
+    picker, catcher, neutral = o["picker"], o["catcher"], o["neutral"]
+    prices: dict[InstantaneousAction, Expression] = {}
+    out: dict[str, InstantaneousAction] = {}
+
+    def action(name: str, **params: Type) -> InstantaneousAction:
         a = InstantaneousAction(name, **params)  # type: ignore[arg-type]
-        problem.add_action(a)
+        d.problem.add_action(a)
+        out[name] = a
         return a
 
-    a = action("assume_pose", r=robot, src=pose, dst=pose)
+    a = action("assume_pose", r=t["robot"], src=t["pose"], dst=t["pose"])
     r, src, dst = a.parameters
-    a.add_precondition(robot_at(r, src))
-    a.add_precondition(move(r, src, dst))
-    a.add_effect(robot_at(r, src), False)
-    a.add_effect(robot_at(r, dst), True)
-    action_costs[a] = cost(levels.COST_ASSUME_POSE)
+    a.add_precondition(f["robot_at"](r, src))
+    a.add_precondition(f["move"](r, src, dst))
+    a.add_effect(f["robot_at"](r, src), False)
+    a.add_effect(f["robot_at"](r, dst), True)
+    prices[a] = d.cost(levels.COST_ASSUME_POSE)
 
-    a = action("observe_table", k=klevel, k2=klevel)
+    a = action("observe_table", k=t["klevel"], k2=t["klevel"])
     k, k2 = a.parameters
-    for pre in (robot_at(picker, neutral), robot_at(catcher, neutral), k_at(k), k_next(k, k2)):
-        a.add_precondition(pre)
-    a.add_effect(k_at(k), False)
-    a.add_effect(k_at(k2), True)
-    if costs:
-        action_costs[a] = costs["observe_cost"](k)
-
-    a = action("pick", d=blob, k=klevel)
-    d, k = a.parameters
     for pre in (
-        robot_at(picker, neutral),
-        robot_at(catcher, neutral),
-        k_at(k),
-        pick_ok(k),
-        on_table(d),
-        hand_empty(),
+        f["robot_at"](picker, neutral),
+        f["robot_at"](catcher, neutral),
+        f["k_at"](k),
+        f["k_next"](k, k2),
+    ):
+        a.add_precondition(pre)
+    a.add_effect(f["k_at"](k), False)
+    a.add_effect(f["k_at"](k2), True)
+    if costs:
+        prices[a] = costs["observe_cost"](k)
+
+    a = action("pick", d=t["blob"], k=t["klevel"])
+    b, k = a.parameters
+    for pre in (
+        f["robot_at"](picker, neutral),
+        f["robot_at"](catcher, neutral),
+        f["k_at"](k),
+        f["pick_ok"](k),
+        f["on_table"](b),
+        f["hand_empty"](),
     ):
         a.add_precondition(pre)
     for eff, value in (
-        (on_table(d), False),
-        (holding(d), True),
-        (hand_empty(), False),
-        (robot_at(picker, neutral), False),
-        (robot_at(picker, poses["overtable"]), True),
+        (f["on_table"](b), False),
+        (f["holding"](b), True),
+        (f["hand_empty"](), False),
+        (f["robot_at"](picker, neutral), False),
+        (f["robot_at"](picker, o["overtable"]), True),
     ):
         a.add_effect(eff, value)
     if costs:
-        action_costs[a] = costs["pick_cost"](k)
+        prices[a] = costs["pick_cost"](k)
 
-    a = action("show_blob", d=blob, m=mlevel, m2=mlevel)
-    d, m, m2 = a.parameters
+    a = action("show_blob", d=t["blob"], m=t["mlevel"], m2=t["mlevel"])
+    b, m, m2 = a.parameters
     for pre in (
-        robot_at(picker, poses["show"]),
-        robot_at(catcher, neutral),
-        holding(d),
-        m_at(m),
-        m_next(m, m2),
+        f["robot_at"](picker, o["show"]),
+        f["robot_at"](catcher, neutral),
+        f["holding"](b),
+        f["m_at"](m),
+        f["m_next"](m, m2),
     ):
         a.add_precondition(pre)
-    a.add_effect(m_at(m), False)
-    a.add_effect(m_at(m2), True)
+    a.add_effect(f["m_at"](m), False)
+    a.add_effect(f["m_at"](m2), True)
     if costs:
-        action_costs[a] = costs["show_cost"](m)
+        prices[a] = costs["show_cost"](m)
 
-    a = action("receive_feedback", d=blob, s=shape, t=step, c=context, c2=context)
-    d, s, t, c, c2 = a.parameters
+    a = action(
+        "receive_feedback",
+        d=t["blob"], s=t["shape"], t=t["step"], c=t["context"], c2=t["context"],
+    )  # fmt: skip
+    b, s, step, c, c2 = a.parameters
     for pre in (
-        robot_at(picker, poses["show"]),
-        holding(d),
-        ctx(c),
-        can_ask(t),
-        step_from(t, c),
-        step_to(t, c2),
-        step_blob(t, d),
-        step_shape(t, s),
+        f["robot_at"](picker, o["show"]),
+        f["holding"](b),
+        f["ctx"](c),
+        f["can_ask"](step),
+        f["step_from"](step, c),
+        f["step_to"](step, c2),
+        f["step_blob"](step, b),
+        f["step_shape"](step, s),
     ):
         a.add_precondition(pre)
     for eff, value in (
-        (ctx(c), False),
-        (ctx(c2), True),
-        (committed(d, s), True),
-        (cleared(d, s), True),
+        (f["ctx"](c), False),
+        (f["ctx"](c2), True),
+        (f["committed"](b, s), True),
+        (f["cleared"](b, s), True),
     ):
         a.add_effect(eff, value)
     if costs:
-        action_costs[a] = costs["ask_cost"](t)
+        prices[a] = costs["ask_cost"](step)
 
-    def insert_effects(a: InstantaneousAction, d: Parameter, s: Parameter, m: Parameter) -> None:
-        a.add_effect(holding(d), False)
-        # Forget what only mattered until d was in: states that differ only in whether
+    def insert_effects(a: InstantaneousAction, b: Parameter, s: Parameter, m: Parameter) -> None:
+        a.add_effect(f["holding"](b), False)
+        # Forget what only mattered until b was in: states that differ only in whether
         # the user was asked about an inserted blob are then one state (duplicate
         # detection in every planner), and nothing later reads these facts.
-        a.add_effect(committed(d, s), False)
-        a.add_effect(cleared(d, s), False)
-        a.add_effect(inserted(d), True)
-        a.add_effect(hand_empty(), True)
-        a.add_effect(robot_at(picker, neutral), False)
-        a.add_effect(robot_at(picker, poses["oversphere"]), True)
+        a.add_effect(f["committed"](b, s), False)
+        a.add_effect(f["cleared"](b, s), False)
+        a.add_effect(f["inserted"](b), True)
+        a.add_effect(f["hand_empty"](), True)
+        a.add_effect(f["robot_at"](picker, neutral), False)
+        a.add_effect(f["robot_at"](picker, o["oversphere"]), True)
         # The rotation belief resets with the hand (the spec resets it at pick; the
         # hand is empty in between, so the two are the same).
-        a.add_effect(m_at(m), False)
-        a.add_effect(m_at(ms["m0"]), True)
+        a.add_effect(f["m_at"](m), False)
+        a.add_effect(f["m_at"](o["m0"]), True)
 
     def insert_preconditions(
-        a: InstantaneousAction, d: Parameter, s: Parameter, m: Parameter, o: Parameter
+        a: InstantaneousAction, b: Parameter, s: Parameter, m: Parameter, pose: Parameter
     ) -> None:
         for pre in (
-            robot_at(picker, neutral),
-            robot_at(catcher, o),
-            cavity_of(o, s),
-            holding(d),
-            m_at(m),
-            rot_ok(m),
-            cleared(d, s),
+            f["robot_at"](picker, neutral),
+            f["robot_at"](catcher, pose),
+            f["cavity_of"](pose, s),
+            f["holding"](b),
+            f["m_at"](m),
+            f["rot_ok"](m),
+            f["cleared"](b, s),
         ):
             a.add_precondition(pre)
 
-    a = action("insert", d=blob, s=shape, t=step, c=context, c2=context, m=mlevel, o=pose)
-    d, s, t, c, c2, m, o = a.parameters
-    insert_preconditions(a, d, s, m, o)
+    a = action(
+        "insert",
+        d=t["blob"], s=t["shape"], t=t["step"], c=t["context"], c2=t["context"],
+        m=t["mlevel"], o=t["pose"],
+    )  # fmt: skip
+    b, s, step, c, c2, m, pose = a.parameters
+    insert_preconditions(a, b, s, m, pose)
     for pre in (
-        ctx(c),
-        can_insert(t),
-        step_from(t, c),
-        step_to(t, c2),
-        step_blob(t, d),
-        step_shape(t, s),
+        f["ctx"](c),
+        f["can_insert"](step),
+        f["step_from"](step, c),
+        f["step_to"](step, c2),
+        f["step_blob"](step, b),
+        f["step_shape"](step, s),
     ):
         a.add_precondition(pre)
-    insert_effects(a, d, s, m)
-    a.add_effect(ctx(c), False)
-    a.add_effect(ctx(c2), True)
+    insert_effects(a, b, s, m)
+    a.add_effect(f["ctx"](c), False)
+    a.add_effect(f["ctx"](c2), True)
     if costs:
-        action_costs[a] = costs["insert_cost"](t)
+        prices[a] = costs["insert_cost"](step)
 
     # A blob already in M (the user named it, or an earlier plan committed it): its
     # row of P(M) is a unit vector, so eta = 0 and the context does not change.
-    a = action("insert_committed", d=blob, s=shape, m=mlevel, o=pose)
-    d, s, m, o = a.parameters
-    insert_preconditions(a, d, s, m, o)
-    a.add_precondition(committed(d, s))
-    insert_effects(a, d, s, m)
-    action_costs[a] = cost(levels.cost_insert(0.0))
+    a = action("insert_committed", d=t["blob"], s=t["shape"], m=t["mlevel"], o=t["pose"])
+    b, s, m, pose = a.parameters
+    insert_preconditions(a, b, s, m, pose)
+    a.add_precondition(f["committed"](b, s))
+    insert_effects(a, b, s, m)
+    prices[a] = d.cost(levels.cost_insert(0.0))
 
-    if mode != "none":
-        problem.add_quality_metric(MinimizeActionCosts(action_costs))  # type: ignore[arg-type]
-    return {f.name: f for f in problem.fluents}
+    if with_metric:
+        d.problem.add_quality_metric(MinimizeActionCosts(prices))  # type: ignore[arg-type]
+    return out
 
 
-def encode_classical(inst: Instance, mode: CostMode = "real") -> Problem:
+def encode_classical(
+    inst: Instance, mode: CostMode = "real", graph: BeliefGraph | None = None
+) -> Problem:
     """The classical planning problem of ``inst`` (goal: every blob inserted)."""
     # One name for every instance, so all instances share one domain.pddl.
     problem = Problem("shape_sorter")
-    build_domain(problem, inst, mode)
+    build_domain(problem, inst, mode, graph)
     if mode == "constant":
         split_costs(problem)
     return problem

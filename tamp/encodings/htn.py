@@ -1,9 +1,9 @@
 """Instance -> Unified Planning HierarchicalProblem (total-order HTN).
 
 The same types, fluents, objects and primitive actions as the classical encoding
-(``build_domain``), so every HTN plan's action sequence is a plan of the classical
-problem and is validated there. The hierarchy fixes what has one sensible order and
-leaves the real choices to the planner:
+(``build_domain``'s ``Vocabulary``), so every HTN plan's action sequence is a plan of
+the classical problem and is validated there. The hierarchy fixes what has one sensible
+order and leaves the real choices to the planner:
 
     insert_all      (handle the held blob, when a plan starts mid-episode,) park both
                     arms, look at the table j times, then insert_one_<colour> per blob,
@@ -17,180 +17,225 @@ The HTN is non-recursive: observation counts are one method per count, and the
 number of insert_one subtasks is the number of blobs; it is written for one
 instance (its start levels, blobs and colour blocks). Aries can prove optimality
 only for non-recursive HTNs, and our own engine's bound is tighter without loops.
+Each task's methods are added by a builder of their own, below.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
 
 from unified_planning.model.htn import HierarchicalProblem, Method, Task
 
 from tamp.domain.instance import Instance
-from tamp.encodings.classical import build_domain, level_bounds
+from tamp.encodings.classical import Vocabulary, build_domain
+from tamp.encodings.contexts import BeliefGraph
 from tamp.encodings.costs import CostMode
 from tamp.encodings.split import split_costs, wrap_in_tasks
 
 
-def encode_htn(inst: Instance, mode: CostMode = "real") -> HierarchicalProblem:
+@dataclass(frozen=True)
+class _Tasks:
+    """The vocabulary, the compound tasks, and what stands for each primitive action (the
+    action itself, or the task wrapping its constant-cost copies)."""
+
+    problem: HierarchicalProblem
+    v: Vocabulary
+    primitive: Mapping[str, Any]
+    put: Task
+    look_table: Task
+    confident: Task
+    handle: Task
+    insert_all: Task
+
+    def act(self, name: str) -> Any:
+        return self.primitive.get(name) or self.v.actions[name]
+
+
+def encode_htn(
+    inst: Instance, mode: CostMode = "real", graph: BeliefGraph | None = None
+) -> HierarchicalProblem:
     """The HTN problem of ``inst``: the task insert_all over the classical primitives."""
     problem = HierarchicalProblem("shape_sorter_htn")
-    build_domain(problem, inst, mode)
+    v = build_domain(problem, inst, mode, graph)
     # The task network decides what is inserted; the goal would only repeat it.
     problem.clear_goals()
     wrapped = wrap_in_tasks(problem, split_costs(problem)) if mode == "constant" else {}
-
-    def act(name: str) -> Any:
-        return wrapped.get(name) or problem.action(name)
-
-    lv = level_bounds(inst)
-    ty = problem.user_type
-    robot, pose, blob, shape = ty("robot"), ty("pose"), ty("blob"), ty("shape")
-    klevel, mlevel, context, step = ty("klevel"), ty("mlevel"), ty("context"), ty("step")
-    f = {fl.name: fl for fl in problem.fluents}
-    picker, catcher = problem.object("picker"), problem.object("catcher")
-    neutral, show = problem.object("neutral"), problem.object("show")
-
-    put = Task("put", r=robot, o=pose)
-    look_table = Task("look_table")
-    confident = Task("confident", d=blob)
-    handle = Task("handle", d=blob)
-    insert_all = Task("insert_all")
-    for t in (put, look_table, confident, handle, insert_all):
+    ty = v.types
+    tasks = _Tasks(
+        problem=problem,
+        v=v,
+        primitive=wrapped,
+        put=Task("put", r=ty["robot"], o=ty["pose"]),
+        look_table=Task("look_table"),
+        confident=Task("confident", d=ty["blob"]),
+        handle=Task("handle", d=ty["blob"]),
+        insert_all=Task("insert_all"),
+    )
+    for t in (tasks.put, tasks.look_table, tasks.confident, tasks.handle, tasks.insert_all):
         problem.add_task(t)
+    _put_methods(tasks)
+    _look_table_methods(tasks)
+    _confident_methods(tasks)
+    _handle_methods(tasks)
+    insert_one = _insert_one_methods(tasks, inst)
+    _insert_all_method(tasks, inst, insert_one)
+    problem.task_network.add_subtask(tasks.insert_all, ident="t1")
+    return problem
 
-    # put(r, o): already there, or one move.
-    m = Method("put_stay", r=robot, o=pose)
-    m.set_task(put, m.parameter("r"), m.parameter("o"))
+
+def _put_methods(t: _Tasks) -> None:
+    """put(r, o): already there, or one move."""
+    f, ty = t.v.fluents, t.v.types
+    m = Method("put_stay", r=ty["robot"], o=ty["pose"])
+    m.set_task(t.put, m.parameter("r"), m.parameter("o"))
     m.add_precondition(f["robot_at"](m.parameter("r"), m.parameter("o")))
-    _add_ordered(problem, m)
-    m = Method("put_move", r=robot, o=pose, src=pose)
+    _add_ordered(t.problem, m)
+    m = Method("put_move", r=ty["robot"], o=ty["pose"], src=ty["pose"])
     r, o, src = m.parameter("r"), m.parameter("o"), m.parameter("src")
-    m.set_task(put, r, o)
+    m.set_task(t.put, r, o)
     m.add_precondition(f["robot_at"](r, src))
     m.add_precondition(f["move"](r, src, o))
-    _sub(m, act("assume_pose"), r, src, o)
-    _add_ordered(problem, m)
+    _sub(m, t.act("assume_pose"), r, src, o)
+    _add_ordered(t.problem, m)
 
-    # look_table: j observations, one method per j (no recursion). The start level is
-    # known, so the levels are constants: fewer variables for the planner to bind.
-    k_objs = [problem.object(f"k{i}") for i in range(lv.k_max + 1)]
+
+def _look_table_methods(t: _Tasks) -> None:
+    """look_table: j observations, one method per j (no recursion). The start level is
+    known, so the levels are constants: fewer variables for the planner to bind."""
+    lv, o = t.v.levels, t.v.objects
+    k_objs = [o[f"k{i}"] for i in range(lv.k_max + 1)]
     for j in range(lv.k_max - lv.k0 + 1):
         m = Method(f"look_table_{j}")
-        m.set_task(look_table)
-        m.add_precondition(f["k_at"](k_objs[lv.k0]))
+        m.set_task(t.look_table)
+        m.add_precondition(t.v.fluents["k_at"](k_objs[lv.k0]))
         for i in range(lv.k0, lv.k0 + j):
-            _sub(m, act("observe_table"), k_objs[i], k_objs[i + 1])
-        _add_ordered(problem, m)
+            _sub(m, t.act("observe_table"), k_objs[i], k_objs[i + 1])
+        _add_ordered(t.problem, m)
 
-    # confident(d): the rotation is already certain, or show the piece j more times,
-    # from level 0 (just picked) or from the level a mid-episode start holds.
-    m = Method("confident_already", d=blob, m=mlevel)
-    m.set_task(confident, m.parameter("d"))
+
+def _confident_methods(t: _Tasks) -> None:
+    """confident(d): the rotation is already certain, or show the piece j more times,
+    from level 0 (just picked) or from the level a mid-episode start holds."""
+    f, ty, o, lv = t.v.fluents, t.v.types, t.v.objects, t.v.levels
+    m = Method("confident_already", d=ty["blob"], m=ty["mlevel"])
+    m.set_task(t.confident, m.parameter("d"))
     m.add_precondition(f["m_at"](m.parameter("m")))
     m.add_precondition(f["rot_ok"](m.parameter("m")))
-    _add_ordered(problem, m)
-    m_objs = [problem.object(f"m{i}") for i in range(lv.m_max + 1)]
+    _add_ordered(t.problem, m)
+    m_objs = [o[f"m{i}"] for i in range(lv.m_max + 1)]
     for start in sorted({0, lv.m0}):
         for j in range(1, lv.m_max - start + 1):
-            m = Method(f"confident_from_m{start}_show_{j}", d=blob)
+            m = Method(f"confident_from_m{start}_show_{j}", d=ty["blob"])
             d = m.parameter("d")
-            m.set_task(confident, d)
+            m.set_task(t.confident, d)
             m.add_precondition(f["m_at"](m_objs[start]))
-            _sub(m, put, catcher, neutral)
-            _sub(m, put, picker, show)
+            _sub(m, t.put, o["catcher"], o["neutral"])
+            _sub(m, t.put, o["picker"], o["show"])
             for i in range(start, start + j):
-                _sub(m, act("show_blob"), d, m_objs[i], m_objs[i + 1])
-            _add_ordered(problem, m)
+                _sub(m, t.act("show_blob"), d, m_objs[i], m_objs[i + 1])
+            _add_ordered(t.problem, m)
 
-    # handle(d): the held blob d ends inserted.
-    m = Method("handle_direct", d=blob, s=shape, t=step, c=context, c2=context, m=mlevel, o=pose)
-    d, s, t, c, c2, ml, o = (m.parameter(n) for n in ("d", "s", "t", "c", "c2", "m", "o"))
-    m.set_task(handle, d)
+
+def _handle_methods(t: _Tasks) -> None:
+    """handle(d): the held blob d ends inserted: directly, after asking, or already known."""
+    f, ty, o = t.v.fluents, t.v.types, t.v.objects
+    picker, catcher, neutral = o["picker"], o["catcher"], o["neutral"]
+    step_params = {
+        "d": ty["blob"], "s": ty["shape"], "t": ty["step"], "c": ty["context"],
+        "c2": ty["context"], "m": ty["mlevel"], "o": ty["pose"],
+    }  # fmt: skip
+
+    m = Method("handle_direct", **step_params)
+    d, s, st, c, c2, ml, pose = (m.parameter(n) for n in step_params)
+    m.set_task(t.handle, d)
     m.add_precondition(f["ctx"](c))
-    m.add_precondition(f["can_insert"](t))
-    _step_preconditions(m, f, d, s, t, c, c2, ml, o)
-    _sub(m, confident, d)
-    _sub(m, put, picker, neutral)
-    _sub(m, put, catcher, o)
-    _sub(m, act("insert"), d, s, t, c, c2, ml, o)
-    _add_ordered(problem, m)
+    m.add_precondition(f["can_insert"](st))
+    _step_preconditions(m, f, d, s, st, c, c2, ml, pose)
+    _sub(m, t.confident, d)
+    _sub(m, t.put, picker, neutral)
+    _sub(m, t.put, catcher, pose)
+    _sub(m, t.act("insert"), d, s, st, c, c2, ml, pose)
+    _add_ordered(t.problem, m)
 
-    m = Method("handle_ask", d=blob, s=shape, t=step, c=context, c2=context, m=mlevel, o=pose)
-    d, s, t, c, c2, ml, o = (m.parameter(n) for n in ("d", "s", "t", "c", "c2", "m", "o"))
-    m.set_task(handle, d)
+    m = Method("handle_ask", **step_params)
+    d, s, st, c, c2, ml, pose = (m.parameter(n) for n in step_params)
+    m.set_task(t.handle, d)
     m.add_precondition(f["ctx"](c))
-    m.add_precondition(f["can_ask"](t))
-    _step_preconditions(m, f, d, s, t, c, c2, ml, o)
-    _sub(m, confident, d)
-    _sub(m, put, picker, show)
-    _sub(m, act("receive_feedback"), d, s, t, c, c2)
-    _sub(m, put, picker, neutral)
-    _sub(m, put, catcher, o)
-    _sub(m, act("insert_committed"), d, s, ml, o)
-    _add_ordered(problem, m)
+    m.add_precondition(f["can_ask"](st))
+    _step_preconditions(m, f, d, s, st, c, c2, ml, pose)
+    _sub(m, t.confident, d)
+    _sub(m, t.put, picker, o["show"])
+    _sub(m, t.act("receive_feedback"), d, s, st, c, c2)
+    _sub(m, t.put, picker, neutral)
+    _sub(m, t.put, catcher, pose)
+    _sub(m, t.act("insert_committed"), d, s, ml, pose)
+    _add_ordered(t.problem, m)
 
-    m = Method("handle_known", d=blob, s=shape, m=mlevel, o=pose)
-    d, s, ml, o = (m.parameter(n) for n in ("d", "s", "m", "o"))
-    m.set_task(handle, d)
+    m = Method("handle_known", d=ty["blob"], s=ty["shape"], m=ty["mlevel"], o=ty["pose"])
+    d, s, ml, pose = (m.parameter(n) for n in ("d", "s", "m", "o"))
+    m.set_task(t.handle, d)
     m.add_precondition(f["committed"](d, s))
-    m.add_precondition(f["cavity_of"](o, s))
+    m.add_precondition(f["cavity_of"](pose, s))
     m.add_precondition(f["rot_ok"](ml))
-    _sub(m, confident, d)
-    _sub(m, put, picker, neutral)
-    _sub(m, put, catcher, o)
-    _sub(m, act("insert_committed"), d, s, ml, o)
-    _add_ordered(problem, m)
+    _sub(m, t.confident, d)
+    _sub(m, t.put, picker, neutral)
+    _sub(m, t.put, catcher, pose)
+    _sub(m, t.act("insert_committed"), d, s, ml, pose)
+    _add_ordered(t.problem, m)
 
-    # insert_one_<colour>: the planner chooses which blob of the colour is next.
-    # Colour blocks are independent (a piece's costs depend only on its own block's
-    # context, and every piece pays the same moves), so the blocks go in a fixed order
-    # and only the order within a block is left to the planner: the optimum is kept,
-    # and the search sees a sum of block sizes' subsets instead of all subsets.
-    blocks = inst.blocks()
-    insert_one = {}
-    for colour, rows, _ in blocks:
+
+def _insert_one_methods(t: _Tasks, inst: Instance) -> dict[str, Task]:
+    """insert_one_<colour>: the planner chooses which blob of the colour is next.
+
+    Colour blocks are independent (a piece's costs depend only on its own block's
+    context, and every piece pays the same moves), so the blocks go in a fixed order
+    and only the order within a block is left to the planner: the optimum is kept,
+    and the search sees a sum of block sizes' subsets instead of all subsets.
+    """
+    f, o = t.v.fluents, t.v.objects
+    insert_one: dict[str, Task] = {}
+    for colour, rows, _ in inst.blocks():
         insert_one[colour] = Task(f"insert_one_{colour}")
-        problem.add_task(insert_one[colour])
+        t.problem.add_task(insert_one[colour])
         for i in rows:
-            d = problem.object(inst.blobs[i].id)
-            m = Method(f"insert_{inst.blobs[i].id}", k=klevel)
+            d = o[inst.blobs[i].id]
+            m = Method(f"insert_{inst.blobs[i].id}", k=t.v.types["klevel"])
             k = m.parameter("k")
             m.set_task(insert_one[colour])
             m.add_precondition(f["on_table"](d))
             m.add_precondition(f["pick_ok"](k))
-            _sub(m, put, picker, neutral)
-            _sub(m, put, catcher, neutral)
-            _sub(m, act("pick"), d, k)
-            _sub(m, handle, d)
-            _add_ordered(problem, m)
+            _sub(m, t.put, o["picker"], o["neutral"])
+            _sub(m, t.put, o["catcher"], o["neutral"])
+            _sub(m, t.act("pick"), d, k)
+            _sub(m, t.handle, d)
+            _add_ordered(t.problem, m)
+    return insert_one
 
-    # insert_all: first the held blob (mid-episode), then one insert_one per blob on
-    # the table, block by block.
+
+def _insert_all_method(t: _Tasks, inst: Instance, insert_one: Mapping[str, Task]) -> None:
+    """insert_all: first the held blob (mid-episode), then park both arms and look at the
+    table (observing needs both arms neutral), then one insert_one per blob on the table,
+    block by block."""
+    o = t.v.objects
     held = inst.init.holding
     m = Method("insert_all_blocks")
-    m.set_task(insert_all)
+    m.set_task(t.insert_all)
     if held is not None:
-        _sub(m, handle, problem.object(held))
-    for sub in _start(put, look_table, picker, catcher, neutral):
-        _sub(m, *sub)
-    for colour, rows, _ in blocks:
+        _sub(m, t.handle, o[held])
+    _sub(m, t.put, o["picker"], o["neutral"])
+    _sub(m, t.put, o["catcher"], o["neutral"])
+    _sub(m, t.look_table)
+    for colour, rows, _ in inst.blocks():
         for i in rows:
             if inst.blobs[i].id != held:
                 _sub(m, insert_one[colour])
-    _add_ordered(problem, m)
-
-    problem.task_network.add_subtask(insert_all, ident="t1")
-    return problem
+    _add_ordered(t.problem, m)
 
 
-def _start(put: Task, look_table: Task, picker: object, catcher: object,
-           neutral: object) -> list[tuple[object, ...]]:  # fmt: skip
-    """Park both arms and look at the table (observing needs both arms neutral)."""
-    return [(put, picker, neutral), (put, catcher, neutral), (look_table,)]
-
-
-def _step_preconditions(m: Method, f: dict[str, Any], d: Any, s: Any, t: Any, c: Any, c2: Any,
-                        ml: Any, o: Any) -> None:  # fmt: skip
+def _step_preconditions(m: Method, f: Mapping[str, Any], d: Any, s: Any, t: Any, c: Any,
+                        c2: Any, ml: Any, o: Any) -> None:  # fmt: skip
     """Static facts that tie a step's parameters together (they prune grounding)."""
     m.add_precondition(f["step_from"](t, c))
     m.add_precondition(f["step_to"](t, c2))
