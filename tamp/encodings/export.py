@@ -52,8 +52,8 @@ def export(inst: Instance, out_dir: str | Path, costs: ExportCosts = "constant")
 def pddl_texts(inst: Instance, costs: ExportCosts = "constant") -> dict[str, str]:
     """The four files' contents by file name."""
     digits = PDDL_DIGITS if costs == "real" else None
-    classical = PDDLWriter(encode_classical(inst, costs, digits))
-    htn = PDDLWriter(encode_htn(inst, costs, digits))
+    classical = PDDLWriter(encode_classical(inst, costs, digits=digits))
+    htn = PDDLWriter(encode_htn(inst, costs, digits=digits))
     return {
         "domain.pddl": _typed_total_cost(_sorted_constants(classical.get_domain())),
         "problem.pddl": classical.get_problem(),
