@@ -1,6 +1,6 @@
 """The perception pipeline on rendered scenes: detection, identity, errors, noise, timing.
 
-    .venv/bin/python bench/perception.py [--layouts 50] [--shows 100] [--repeats 16]
+    .venv/bin/python bench/perception.py [--layouts 50] [--shows 100] [--repeats 12]
 
 Writes bench/results/perception.md, perception.json (the figures a test re-checks) and the
 plots perception-fusion.png and perception-similarity.png. Every scene is rendered by the
@@ -36,23 +36,26 @@ from typing import Any
 import numpy as np
 
 from tamp.domain.colours import COLOUR_RGB
-from tamp.domain.shapes import SHAPE_IDS, get_shape, shapes_of_colour
+from tamp.domain.shapes import SHAPE_IDS, shapes_of_colour
 from tamp.perception.camera import KinectNoise, noisy_frames
 from tamp.perception.filters import FilterConfig
 from tamp.perception.measure import (
     PieceTrial,
     cavity_trial,
     repeatability,
+    score_held,
+    score_table,
     show_trial,
     similarity_stats,
     table_trial,
-    wrapped_error,
 )
+from tamp.perception.observation import HeldView, TableView
 from tamp.perception.pipeline import STAGES, Pipeline, PipelineConfig
 from tamp.perception.scenes import (
     ShowPose,
     generated_layout,
     perception_station_camera,
+    pose_show,
     pose_table,
     solve_cavity_presentation,
 )
@@ -106,7 +109,7 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
 
     # 1. Table layouts, with stream timings.
     table: list[PieceTrial] = []
-    layouts, spurious, stream, windows = [], 0, [], []
+    layouts, spurious, stream, stream_cpu, windows = [], 0, [], [], []
     for k in range(args.layouts):
         layout = generated_layout(1 + k % 10, k)
         (trial,), clean = table_trial(cam, pipe, layout, noise, rng)
@@ -120,10 +123,12 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         )  # fmt: skip
         result = pipe.table(noisy_frames(clean, noise, rng, 1), keep_window=True)
         stream.append(result.timings)
+        stream_cpu.append(result.cpu_timings)
     out["layouts"] = layouts
     out["table"] = summarise(table, spurious)
     out["timing"] = {
         "stream": timing_stats(stream),
+        "stream_cpu": timing_stats(stream_cpu),
         "window": timing_stats(windows),
         "load_average": os.getloadavg(),
         "cpu": platform.processor() or platform.machine(),
@@ -132,34 +137,9 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
 
     # 2. Repeatability of table observations, default window and single frames.
     single = Pipeline(cam.camera, PipelineConfig(filter=FilterConfig(frames=1)))
-    rep: dict[str, Any] = {}
-    fusion_errors: dict[str, list[list[float]]] = {"window": [], "frame": []}
-    for name, p in (("window", pipe), ("frame", single)):
-        per_axis: list[list[list[float]]] = [[], [], []]
-        errors = []
-        for j in range(args.repeat_scenes):
-            layout = generated_layout(10, 1000 + j)
-            trials, _ = table_trial(cam, p, layout, noise, rng, args.repeats)
-            for i in range(len(layout)):
-                est = [t.pieces[i].position_error for t in trials if t.pieces[i].found]
-                if len(est) < args.repeats:
-                    continue
-                arr = np.array(est)
-                for a in range(3):
-                    per_axis[a].append(list(arr[:, a]))
-                errors.append(arr)
-        rep[name] = {
-            "std_m": [repeatability(s) for s in per_axis],
-            "rms_m": [float(np.sqrt(np.mean(np.concatenate([e[:, a] for e in errors]) ** 2)))
-                      for a in range(3)],
-            "bias_m": [float(np.mean(np.concatenate([e[:, a] for e in errors]))) for a in range(3)],
-            "series": len(errors),
-        }  # fmt: skip
-        fusion_errors[name] = [
-            [float(np.linalg.norm(e[:n].mean(axis=0))) for n in range(1, args.repeats + 1)]
-            for e in errors
-        ]
-    out["repeatability"] = rep
+    pipes = {"window": pipe, "frame": single}
+    table_series = repeated_table(cam, pipes, noise, rng, args.repeat_scenes, args.repeats)
+    out["repeatability"] = {name: position_stats(v) for name, v in table_series.items()}
 
     # 3. SHOW poses, then repeated shows.
     shows: list[PieceTrial] = []
@@ -167,29 +147,15 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         (pair,), _ = show_trial(cam, pipe, pose, noise, rng, 1, behind(pose.shape, seed))
         shows.append(pair[0])
     out["show"] = summarise(shows, 0)
-    rot_series, rot_fusion = [], []
-    for pose, seed in show_poses(args.repeat_scenes, args.seed + 1):
-        pairs, _ = show_trial(cam, pipe, pose, noise, rng, args.repeats, behind(pose.shape, seed))
-        errs = [t.rotation_error_deg for t, _ in pairs if t.rotation_error_deg is not None]
-        if len(errs) == args.repeats:
-            rot_series.append(errs)
-            period = get_shape(pose.shape).period_deg
-            rot_fusion.append(
-                [abs(wrapped_error(float(np.mean(errs[:n])), 0.0, period))
-                 for n in range(1, args.repeats + 1)]
-            )  # fmt: skip
-    out["show_repeatability"] = {
-        "std_deg": repeatability(rot_series),
-        "rms_deg": float(np.sqrt(np.mean(np.concatenate(rot_series) ** 2))),
-        "series": len(rot_series),
-    }
+    show_series = repeated_show(cam, pipes, noise, rng, args.repeat_scenes, args.repeats, args.seed)
+    out["show_repeatability"] = {name: rotation_stats(v) for name, v in show_series.items()}
 
     # 4. Cavities.
-    cavities = []
+    cavities: list[PieceTrial] = []
     for shape in SHAPE_IDS:
         presented = solve_cavity_presentation(cam, shape)
-        trial, _ = cavity_trial(cam, pipe, presented, noise, rng)
-        cavities.append(trial)
+        seen, _ = cavity_trial(cam, pipe, presented, noise, rng)
+        cavities.append(seen)
     out["cavity"] = summarise(cavities, 0)
     out["cavity"]["trials"] = [
         {"shape": t.shape, "found": t.found, "best": t.best,
@@ -205,8 +171,109 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
         "show": stats_json(similarity_stats(shows)),
     }
     out["wall_s"] = time.perf_counter() - started
-    write_plots(args.out, fusion_errors, rot_fusion, out, args.repeats)
+    write_plots(args.out, table_series, show_series, args.repeats, out)
     return out
+
+
+def repeated_table(
+    cam: Any,
+    pipes: dict[str, Pipeline],
+    noise: KinectNoise,
+    rng: np.random.Generator,
+    scenes: int,
+    repeats: int,
+) -> dict[str, list[np.ndarray]]:
+    """Ten-piece layouts each observed 2 * ``repeats`` times (fresh noise each time) by every
+    pipeline (each reads the last frames of the same window): per pipeline, one (2R, 3) array
+    of position errors per piece."""
+    window = max(p.config.filter.frames for p in pipes.values())
+    out: dict[str, list[np.ndarray]] = {name: [] for name in pipes}
+    for j in range(scenes):
+        layout = generated_layout(10, 1000 + j)
+        pose_table(cam, layout)
+        clean, _ = cam.render()
+        errors: dict[str, list[list[Any]]] = {name: [[] for _ in layout] for name in pipes}
+        for _ in range(2 * repeats):
+            frames = noisy_frames(clean, noise, rng, window)
+            for name, p in pipes.items():
+                view = p.table(frames[-p.config.filter.frames :]).view
+                assert isinstance(view, TableView)
+                for i, piece in enumerate(score_table(view, layout, cam.camera.X_WC).pieces):
+                    if piece.found:
+                        errors[name][i].append(piece.position_error)
+        for name in pipes:
+            out[name].extend(np.array(e) for e in errors[name] if len(e) == 2 * repeats)
+    return out
+
+
+def repeated_show(
+    cam: Any,
+    pipes: dict[str, Pipeline],
+    noise: KinectNoise,
+    rng: np.random.Generator,
+    scenes: int,
+    repeats: int,
+    seed: int,
+) -> dict[str, list[np.ndarray]]:
+    """SHOW poses each observed 2 * ``repeats`` times by every pipeline: per pipeline, one
+    array of rotation errors (degrees, wrapped to the period) per pose."""
+    window = max(p.config.filter.frames for p in pipes.values())
+    out: dict[str, list[np.ndarray]] = {name: [] for name in pipes}
+    for pose, layout_seed in show_poses(scenes, seed + 1):
+        X_WP = pose_show(cam, pose, behind(pose.shape, layout_seed))
+        clean, _ = cam.render()
+        errors: dict[str, list[float]] = {name: [] for name in pipes}
+        for _ in range(2 * repeats):
+            frames = noisy_frames(clean, noise, rng, window)
+            for name, p in pipes.items():
+                view = p.show(frames[-p.config.filter.frames :], X_WP[:3, 3]).view
+                assert isinstance(view, HeldView)
+                R_WC = cam.camera.X_WC[:3, :3]
+                trial = score_held(view, pose.shape, X_WP, R_WC, pose.distance)
+                if trial.rotation_error_deg is not None:
+                    errors[name].append(trial.rotation_error_deg)
+        for name in pipes:
+            if len(errors[name]) == 2 * repeats:
+                out[name].append(np.array(errors[name]))
+    return out
+
+
+def position_stats(series: Sequence[np.ndarray]) -> dict[str, Any]:
+    """Per axis: the per-observation std (pooled over pieces), the bias and the RMS error."""
+    allv = np.concatenate(series) if series else np.zeros((0, 3))
+    return {
+        "std_m": [repeatability([list(s[:, a]) for s in series]) for a in range(3)],
+        "bias_m": [float(allv[:, a].mean()) for a in range(3)],
+        "rms_m": [float(np.sqrt((allv[:, a] ** 2).mean())) for a in range(3)],
+        "series": len(series),
+    }
+
+
+def rotation_stats(series: Sequence[np.ndarray]) -> dict[str, Any]:
+    """The per-observation std of the rotation (pooled over poses), its bias and RMS error."""
+    allv = np.concatenate(series) if series else np.zeros(0)
+    return {
+        "std_deg": repeatability([list(s) for s in series]),
+        "bias_deg": float(allv.mean()),
+        "rms_deg": float(np.sqrt((allv**2).mean())),
+        "series": len(series),
+    }
+
+
+def fusion_curves(series: Sequence[np.ndarray], repeats: int) -> tuple[np.ndarray, np.ndarray]:
+    """RMS over the series, for n = 1..repeats, of the error of the mean of the first n
+    observations: against the truth (total), and against the mean of the last ``repeats``
+    observations, an independent estimate of where the estimates centre (the random part)."""
+    total, random = [], []
+    for n in range(1, repeats + 1):
+        t = [np.linalg.norm(np.atleast_1d(s[:n].mean(axis=0))) for s in series]
+        r = [
+            np.linalg.norm(np.atleast_1d(s[:n].mean(axis=0) - s[-repeats:].mean(axis=0)))
+            for s in series
+        ]
+        total.append(np.sqrt(np.mean(np.square(t))))
+        random.append(np.sqrt(np.mean(np.square(r))))
+    return np.array(total), np.array(random)
 
 
 def summarise(trials: Sequence[PieceTrial], spurious: int) -> dict[str, Any]:
@@ -252,10 +319,10 @@ def stats_json(stats: dict[str, dict[str, Any]]) -> dict[str, dict[str, dict[str
 
 def write_plots(
     out_dir: Path,
-    fusion: dict[str, list[list[float]]],
-    rot_fusion: list[list[float]],
-    result: dict[str, Any],
+    table_series: dict[str, list[np.ndarray]],
+    show_series: dict[str, list[np.ndarray]],
     repeats: int,
+    result: dict[str, Any],
 ) -> None:
     import matplotlib
 
@@ -263,31 +330,42 @@ def write_plots(
     import matplotlib.pyplot as plt
 
     n = np.arange(1, repeats + 1)
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
-    ax = axes[0]
-    for name, label in (("frame", "one frame per observation"), ("window", "5-frame window")):
-        errs = np.array(fusion[name]) * 1000
-        rms = np.sqrt((errs**2).mean(axis=0))
-        ax.loglog(n, rms, "o-", label=f"{label}: RMS error of the mean of n")
-        sigma = result["repeatability"][name]["std_m"]
-        s3 = 1000 * math.sqrt(sum(s * s for s in sigma))
-        ax.loglog(n, s3 / np.sqrt(n), "--", color=ax.lines[-1].get_color(), alpha=0.6,
-                  label=f"{label}: sigma/sqrt(n), sigma = {s3:.2f} mm")  # fmt: skip
-    ax.set_xlabel("observations fused, n")
-    ax.set_ylabel("3-D centroid error of the fused estimate (mm)")
-    ax.set_title("Table pieces: fused position error")
-    ax.legend(fontsize=7)
-    ax.grid(True, which="both", alpha=0.3)
-    ax = axes[1]
-    r = np.array(rot_fusion)
-    ax.loglog(n, np.sqrt((r**2).mean(axis=0)), "o-", label="RMS error of the fused rotation")
-    nu = result["show_repeatability"]["std_deg"]
-    ax.loglog(n, nu / np.sqrt(n), "--", label=f"nu/sqrt(n), nu = {nu:.2f} deg")
-    ax.set_xlabel("show observations fused, n")
-    ax.set_ylabel("rotation error (deg)")
-    ax.set_title("SHOW: fused rotation error")
-    ax.legend(fontsize=7)
-    ax.grid(True, which="both", alpha=0.3)
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.8))
+    labels = {"window": "5-frame window", "frame": "one frame"}
+    panels = (
+        (axes[0], table_series, 1000.0, "mm", "Table: fused 3-D centroid error"),
+        (axes[1], show_series, 1.0, "deg", "SHOW: fused rotation error"),
+    )
+    for ax, data, scale, unit, title in panels:
+        for name, series in data.items():
+            if not series:
+                continue
+            total, random = fusion_curves(series, repeats)
+            # The per-observation std, all axes together (pooled over pieces or poses).
+            pooled = np.concatenate([np.atleast_2d((s - s.mean(axis=0)).T).T for s in series])
+            dof = len(pooled) - len(series)
+            sigma = scale * float(np.sqrt((pooled**2).sum() / dof))
+            (line,) = ax.plot(n, scale * total, "o-", label=f"{labels[name]}: against the truth")
+            colour = line.get_color()
+            if sigma > 0:  # a sensor-noise-free estimate has no random part to plot
+                ax.plot(
+                    n, scale * random, "s:", color=colour,
+                    label=f"{labels[name]}: random part (against an independent mean)",
+                )  # fmt: skip
+                ax.plot(
+                    n, sigma * np.sqrt(1 / n + 1 / repeats), "--", color=colour, alpha=0.6,
+                    label=f"{labels[name]}: sigma sqrt(1/n + 1/{repeats}), "
+                    f"sigma = {sigma:.3g} {unit}",
+                )  # fmt: skip
+            else:
+                ax.plot([], [], " ", label=f"{labels[name]}: repeated observations identical")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("observations fused, n")
+        ax.set_ylabel(f"RMS error of the fused estimate ({unit})")
+        ax.set_title(title)
+        ax.legend(fontsize=6)
+        ax.grid(True, which="both", alpha=0.3)
     fig.tight_layout()
     fig.savefig(out_dir / "perception-fusion.png", dpi=110)
     plt.close(fig)
@@ -372,20 +450,29 @@ def markdown(result: dict[str, Any], args: argparse.Namespace) -> str:
     ):
         r = rep[name]
         lines.append(
-            f"| {label} | {' / '.join(f'{1000 * v:.2f}' for v in r['std_m'])} | "
+            f"| {label} | {' / '.join(f'{1000 * v:.3f}' for v in r['std_m'])} | "
             f"{' / '.join(f'{1000 * v:.2f}' for v in r['bias_m'])} | "
             f"{' / '.join(f'{1000 * v:.2f}' for v in r['rms_m'])} |"
         )
     lines += [
         "",
-        f"SHOW rotation, 5-frame window: std {srep['std_deg']:.2f} deg, RMS error "
-        f"{srep['rms_deg']:.2f} deg ({srep['series']} poses x {args.repeats} observations).",
+        "| SHOW rotation | std (deg) | bias (deg) | RMS error (deg) |",
+        "|---|---|---|---|",
+    ]
+    for name, label in (("window", "5-frame window (default)"), ("frame", "one frame")):
+        r = srep[name]
+        lines.append(f"| {label} | {r['std_deg']:.3f} | {r['bias_deg']:.3f} | {r['rms_deg']:.3f} |")
+    lines += [
         "",
-        "The std is the spread of repeated observations of a still scene (what fusion "
-        "averages away); the bias is what it cannot (mostly the top face's edge on the "
-        "camera's side, lost to shading). The defaults sigma_obs = 5 mm and nu_obs = 5 deg "
-        "are kept: they are larger than measured here (a conservative margin for the real "
-        "sensor's calibration and grasp errors, which this simulation does not have).",
+        f"{rep['window']['series']} table pieces ({args.repeat_scenes} ten-piece layouts) and "
+        f"{srep['window']['series']} SHOW poses, each observed {2 * args.repeats} times with "
+        "fresh noise. The std is the spread of repeated observations of a still scene: what "
+        "fusion averages away (the random part in the plot falls as 1/sqrt(n)). The bias is "
+        "what it cannot (on the table mostly the top face's edge on the camera's side, lost "
+        "to shading; at SHOW the pixel grid), so the fused error against the truth levels off "
+        "at once: the noise is far below the systematic error. The defaults sigma_obs = 5 mm "
+        "and nu_obs = 5 deg are kept: both are larger than any figure here (a margin for the "
+        "real sensor's calibration and grasp errors, which this simulation does not have).",
         "",
         "![fused error](perception-fusion.png)",
         "",
@@ -424,9 +511,13 @@ def markdown(result: dict[str, Any], args: argparse.Namespace) -> str:
         f"{sharpened_entropy(ours):.2f} |",
         "",
         "Rendered pieces are exact prisms seen without blur, so the true template matches "
-        "closely; the thesis's real Kinect images scored lower. The calibrated generator "
-        "(`tamp generate --noise-model measured`) draws from the table figures above "
-        "(`python -m tamp.perception.calibrate` fits them on other seeds).",
+        "closely; the thesis's real Kinect images scored lower. Scaled to a common area, "
+        "shapes that differ mostly in proportion score high against each other, so the rows "
+        "are flat: the argmax is always right, but sharpened with p = 4 they still say "
+        "'ask the user' (that row's entropy falls to the thesis's 0.91 only near p = 16: "
+        f"{sharpened_entropy(ours, 16):.2f}). The calibrated generator (`tamp generate "
+        "--noise-model measured`) draws from the table figures above "
+        "(`bench/calibrate_perception.py` fits them on other seeds).",
         "",
         "![similarity](perception-similarity.png)",
         "",
@@ -450,8 +541,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     p = argparse.ArgumentParser(description="Benchmark the perception pipeline.")
     p.add_argument("--layouts", type=int, default=50)
     p.add_argument("--shows", type=int, default=100)
-    p.add_argument("--repeats", type=int, default=16)
-    p.add_argument("--repeat-scenes", type=int, default=8)
+    p.add_argument("--repeats", type=int, default=12)
+    p.add_argument("--repeat-scenes", type=int, default=6)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--out", type=Path, default=ROOT / "bench" / "results")
     args = p.parse_args(argv)

@@ -156,12 +156,6 @@ class StationCamera:
                 self.plant_context, self.piece_body(label), RigidTransform(_mat(X))
             )
 
-    def body_pose(self, label: str) -> Array:
-        """X_WP of a piece's body frame in the current context."""
-        body = self.piece_body(label)
-        X = self.station.plant.EvalBodyPoseInWorld(self.plant_context, body)
-        return np.asarray(X.GetAsMatrix4())
-
     def render(self) -> tuple[Frame, npt.NDArray[np.int16]]:
         """The clean frame and the label image (body index per pixel) of the current scene."""
         diagram = self.station.diagram

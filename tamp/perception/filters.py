@@ -61,7 +61,8 @@ class TemporalAverager:
         if not 1 <= frames <= 256:
             raise TampError(f"the averager needs 1 <= frames <= 256, got {frames}")
         self.frames = frames
-        self._queue: deque[Frame] = deque()
+        # Each frame's colour, depth with 0 for no reading, and where it has a reading.
+        self._queue: deque[tuple[npt.NDArray[np.uint8], Float32, npt.NDArray[np.bool_]]] = deque()
         self._rgb_sum: npt.NDArray[np.uint16] | None = None
         self._depth_sum: Float32 | None = None
         self._depth_count: npt.NDArray[np.uint16] | None = None
@@ -82,23 +83,16 @@ class TemporalAverager:
             self._depth_count = np.zeros(frame.depth.shape, dtype=np.uint16)
         assert self._depth_sum is not None and self._depth_count is not None
         if len(self._queue) == self.frames:
-            old = self._queue.popleft()
-            np.subtract(self._rgb_sum, old.rgb, out=self._rgb_sum, casting="unsafe")
-            self._accumulate_depth(old.depth, -1)
-        self._queue.append(frame)
+            old_rgb, old_reading, old_finite = self._queue.popleft()
+            np.subtract(self._rgb_sum, old_rgb, out=self._rgb_sum, casting="unsafe")
+            self._depth_sum -= old_reading
+            self._depth_count -= old_finite
+        finite = np.isfinite(frame.depth)
+        reading = np.where(finite, frame.depth, np.float32(0.0))
+        self._queue.append((frame.rgb, reading, finite))
         np.add(self._rgb_sum, frame.rgb, out=self._rgb_sum, casting="unsafe")
-        self._accumulate_depth(frame.depth, 1)
-
-    def _accumulate_depth(self, depth: Float32, sign: int) -> None:
-        assert self._depth_sum is not None and self._depth_count is not None
-        finite = np.isfinite(depth)
-        reading = np.where(finite, depth, np.float32(0.0))
-        if sign > 0:
-            self._depth_sum += reading
-            self._depth_count += finite
-        else:
-            self._depth_sum -= reading
-            self._depth_count -= finite
+        self._depth_sum += reading
+        self._depth_count += finite
 
     def average(self) -> tuple[npt.NDArray[np.uint8], Float32]:
         """(mean colour rounded to uint8 (H, W, 3), mean depth (H, W))."""

@@ -79,8 +79,7 @@ def run_perceive(
     if view == "show":
         candidates = [p for p in scenario.pieces if show_shape in (None, p.shape)]
         if not candidates:
-            what = f"a {show_shape}" if show_shape else "any piece"
-            raise TampError(f"the scenario has no {what} to show")
+            raise TampError(f"the scenario has no {show_shape or 'piece'} to show")
         piece = candidates[0]
     cam = StationCamera(build_render_station(scenario, "kinect"))
     cam.set_arms(NEUTRAL_PICKER, NEUTRAL_CATCHER)

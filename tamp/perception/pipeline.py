@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
+from tamp.domain.scene import TABLE_TOP_Z
 from tamp.domain.shapes import PIECE_HEIGHT, SHAPE_IDS, shapes_of_colour
 from tamp.errors import TampError
 from tamp.perception import centroids as ct
@@ -62,7 +63,7 @@ class PipelineConfig:
     filter: FilterConfig = field(default_factory=FilterConfig)
     segmentation: SegmentationConfig = field(default_factory=SegmentationConfig)
     match: MatchConfig = field(default_factory=MatchConfig)
-    table_top_z: float = 0.72
+    table_top_z: float = TABLE_TOP_Z
     piece_height: float = PIECE_HEIGHT
     show_seed: SeedConfig = field(default_factory=lambda: SeedConfig(0.004, 0.04, 0.04))
     cavity_seed: SeedConfig = field(default_factory=lambda: SeedConfig(0.003, 0.045, None))
@@ -85,11 +86,13 @@ class Stages:
 
 @dataclass(frozen=True, eq=False)
 class Result:
-    """One observation with its stages and the seconds each stage took."""
+    """One observation with its stages, the wall-clock seconds each stage took and the CPU
+    seconds this process spent in it (all threads; on a shared machine the fairer cost)."""
 
     view: TableView | HeldView
     stages: Stages
     timings: dict[str, float]
+    cpu_timings: dict[str, float] = field(default_factory=dict)
 
     @property
     def total_s(self) -> float:
@@ -99,14 +102,16 @@ class Result:
 class _Clock:
     def __init__(self) -> None:
         self.times = dict.fromkeys(STAGES, 0.0)
+        self.cpu = dict.fromkeys(STAGES, 0.0)
 
     @contextmanager
     def stage(self, name: str) -> Iterator[None]:
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         try:
             yield
         finally:
             self.times[name] += time.perf_counter() - start
+            self.cpu[name] += time.process_time() - cpu
 
 
 class Pipeline:
@@ -151,7 +156,7 @@ class Pipeline:
             blobs.append(blob)
             rects.append(rect)
         stages = Stages(rgb, depth, seg, None, seg.segments, tuple(rects))
-        return Result(TableView(tuple(blobs)), stages, clock.times)
+        return Result(TableView(tuple(blobs)), stages, clock.times, clock.cpu)
 
     # -- a piece held before the camera ----------------------------------------------------
 
@@ -183,13 +188,13 @@ class Pipeline:
         stages_seeded = (markers, labels, origin)
         if segment is None:
             stages = Stages(rgb, depth, None, stages_seeded, (), ())
-            return Result(HeldView("show", "not_found", None), stages, clock.times)
+            return Result(HeldView("show", "not_found", None), stages, clock.times, clock.cpu)
         colour = colour or nearest_colour(rgb, segment, self.ranges)
         R = self.camera.X_WC[:3, :3] if R_WF is None else np.asarray(R_WF, dtype=np.float64)
         plane = ct.FacePlane(transform(R, expected), -cfg.piece_height / 2)
         blob, rect = self._blob(segment, colour, depth, plane, None, clock)
         stages = Stages(rgb, depth, None, stages_seeded, (segment,), (rect,))
-        return Result(HeldView("show", "found", blob), stages, clock.times)
+        return Result(HeldView("show", "found", blob), stages, clock.times, clock.cpu)
 
     # -- a cavity presented by the catcher -------------------------------------------------
 
@@ -218,7 +223,7 @@ class Pipeline:
         stages_seeded = (markers, labels, origin)
         if segment is None:
             stages = Stages(rgb, depth, None, stages_seeded, (), ())
-            return Result(HeldView("cavity", "not_found", None), stages, clock.times)
+            return Result(HeldView("cavity", "not_found", None), stages, clock.times, clock.cpu)
         R = (
             self.camera.X_WC[:3, :3] @ np.diag([1.0, -1.0, -1.0])
             if R_WF is None
@@ -239,7 +244,7 @@ class Pipeline:
                 blob.colour, _point(centre), blob.face, blob.pixel, blob.area_px, blob.scores
             )
         stages = Stages(rgb, depth, None, stages_seeded, (segment,), (rect,))
-        return Result(HeldView("cavity", "found", blob), stages, clock.times)
+        return Result(HeldView("cavity", "found", blob), stages, clock.times, clock.cpu)
 
     # -- shared steps ------------------------------------------------------------------------
 

@@ -20,16 +20,18 @@ from typing import Any
 
 import numpy as np
 
+from tamp.domain.scene import TABLE_TOP_Z
 from tamp.domain.shapes import PIECE_HEIGHT, SHAPE_IDS
 from tamp.errors import TampError
 from tamp.perception.camera import StationCamera
-from tamp.perception.geometry import Array, PinholeCamera, rot_z, transform
+from tamp.perception.geometry import Array, rot_z, transform
 from tamp.sim.scenario import PiecePose
+from tamp.sim.station import PIECE_CLEARANCE
 
 CAVITY_SHOW_POINT_W = (1.05, 0.10, 1.25)
 """Where the catcher brings a presented cavity (ours): in the insertion region, about 0.55 m
 below the camera."""
-TABLE_PIECE_Z = 0.72 + PIECE_HEIGHT / 2 + 0.001
+TABLE_PIECE_Z = TABLE_TOP_Z + PIECE_HEIGHT / 2 + PIECE_CLEARANCE
 """Height of a table piece's body frame (its centroid), as ``tamp.sim.station.piece_pose``."""
 
 
@@ -187,9 +189,3 @@ def face_rotation_deg(R_WF: Array, X_WB: Array) -> float:
     with axes R_WF (3x3, world): the rotation perception should measure."""
     R_FB = R_WF.T @ X_WB[:3, :3]
     return math.degrees(math.atan2(R_FB[1, 0], R_FB[0, 0])) % 360.0
-
-
-def expected_pixel(camera: PinholeCamera, point_W: Sequence[float]) -> tuple[float, float]:
-    """Where a world point appears in the image (u, v)."""
-    ((u, v),) = camera.project(np.asarray(point_W, dtype=np.float64))
-    return float(u), float(v)
