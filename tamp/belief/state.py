@@ -31,7 +31,7 @@ from tamp.domain.shapes import get_shape
 from tamp.errors import TampError
 
 # The prior mean of a finite position prior (sigma0): the middle of the reachable table.
-_PRIOR_MEAN = (
+PRIOR_MEAN = (
     (TABLE_REGION[0][0] + TABLE_REGION[0][1]) / 2,
     (TABLE_REGION[1][0] + TABLE_REGION[1][1]) / 2,
     TABLE_TOP_Z,
@@ -66,6 +66,8 @@ def without_pieces(inst: Instance, pairs: Iterable[Pair]) -> Instance:
             init,
             committed=tuple(p for p in init.committed if p[0] not in gone_b),
             confirmed=tuple(p for p in init.confirmed if p[0] not in gone_b),
+            must_ask=tuple(b for b in init.must_ask if b not in gone_b),
+            never_ask=tuple(b for b in init.never_ask if b not in gone_b),
         ),
         truth=None
         if truth is None
@@ -91,6 +93,10 @@ class BeliefState:
     confirmed: tuple[Pair, ...]
     excluded: tuple[Pair, ...]
     inserted: tuple[Pair, ...]
+    # What forced failures taught (executive/loop.py): blobs to ask about before
+    # inserting, and blobs not to ask about.
+    must_ask: tuple[str, ...] = ()
+    never_ask: tuple[str, ...] = ()
 
     @classmethod
     def from_instance(cls, inst: Instance) -> BeliefState:
@@ -110,6 +116,8 @@ class BeliefState:
             confirmed=init.confirmed,
             excluded=(),
             inserted=(),
+            must_ask=init.must_ask,
+            never_ask=init.never_ask,
         )
 
     # ------------------------------------------------------------------ derived views
@@ -155,9 +163,33 @@ class BeliefState:
                 holding=self.holding,
                 committed=self.committed,
                 confirmed=self.confirmed,
+                must_ask=self.must_ask,
+                # Knowledge that would leave no plan is dropped: b_min now forces asking.
+                never_ask=tuple(b for b in self.never_ask if not self.feedback_forced(b)),
             ),
         )
         return without_pieces(now, self.inserted)
+
+    def feedback_forced(self, blob: str) -> bool:
+        """No shape of the blob's colour may be inserted without asking (S <= b_min)."""
+        colour = self.base.blobs[self.base.blob_index(blob)].colour
+        b_min = self.base.params.b_min
+        return all(
+            self.s_value(blob, s.id) <= b_min
+            for s in self.base.shapes
+            if s.colour == colour and (blob, s.id) not in self.confirmed
+        )
+
+    def learn(self, must_ask: str | None = None, never_ask: str | None = None) -> BeliefState:
+        """The belief with a forced failure's lesson: the latest lesson about a blob wins."""
+        ask, skip = list(self.must_ask), list(self.never_ask)
+        if must_ask is not None:
+            ask, skip = [*ask, must_ask], [b for b in skip if b != must_ask]
+        if never_ask is not None:
+            ask, skip = [b for b in ask if b != never_ask], [*skip, never_ask]
+        return replace(
+            self, must_ask=tuple(dict.fromkeys(ask)), never_ask=tuple(dict.fromkeys(skip))
+        )
 
     @cached_property
     def planning_instance(self) -> Instance:
@@ -246,6 +278,8 @@ class BeliefState:
                 return f"receive_feedback needs {blob} held at show"
             if any(b == blob for b, _ in self.committed):
                 return f"{blob} is already committed"
+            if blob in self.never_ask and not self.feedback_forced(blob):
+                return f"asking about {blob} is pointless (a forced failure said so)"
             any_guess = p.feedback_guess == "any"
             ok = self.probability(blob, shape) > 0.0 if any_guess else self.is_ml(blob, shape)
             return None if ok else f"{shape} is no longer a possible guess for {blob}"
@@ -263,6 +297,8 @@ class BeliefState:
             return f"eps_rot = {self.eps_rot:.3g} > eps_max after {self.m} shows"
         if not self.is_ml(blob, shape):
             return f"{shape} is no longer the most likely shape of {blob} ({self.ml_shape(blob)})"
+        if blob in self.must_ask and (blob, shape) not in self.confirmed:
+            return f"{blob} must be asked about first (a forced failure said so)"
         if self.s_value(blob, shape) <= p.b_min and (blob, shape) not in self.confirmed:
             return f"S[{blob}][{shape}] = {self.s_value(blob, shape):.3f} <= b_min, unconfirmed"
         return None
@@ -313,13 +349,15 @@ class BeliefState:
                 self, committed=(*self.committed, pair), confirmed=(*self.confirmed, pair)
             )
         if name == "insert":
+            if not outcome.success and outcome.pose_error:
+                return self.with_pose_miss()
             return self.with_insert(args[0], args[1], outcome.success)
         raise TampError(f"cannot apply unknown action {action}")
 
     def with_table_observation(self, obs: TableObservation) -> BeliefState:
         p = self.base.params
         obs_var = p.sigma_obs**2
-        prior = None if p.sigma0 is None else _PRIOR_MEAN
+        prior = None if p.sigma0 is None else PRIOR_MEAN
         means = dict(self.centroids)
         new_var = self.position_var
         for blob, point in obs.centroids:
@@ -343,6 +381,11 @@ class BeliefState:
         return replace(
             self, m=self.m + 1, rotation_obs=(*self.rotation_obs, *rotation), similarity=S
         )
+
+    def with_pose_miss(self) -> BeliefState:
+        """The piece met its cavity off pose: the shape stands, the rotation belief does not
+        (the piece shifted in the hand), so the held piece must be shown again."""
+        return replace(self, picker="oversphere", m=0, rotation_obs=())
 
     def with_insert(self, blob: str, shape: str, fitted: bool) -> BeliefState:
         committed = tuple(pair for pair in self.committed if pair[0] != blob)

@@ -27,7 +27,7 @@ from tamp.domain.generate import generate
 from tamp.domain.instance import COLOURS, Instance
 from tamp.domain.params import FeedbackGuess, Params
 from tamp.executive.events import Episode, EpisodeSummary
-from tamp.executive.loop import ExecutiveConfig, run_episode
+from tamp.executive.loop import ExecutiveConfig, ForcedFailures, run_episode
 from tamp.planners.registry import get_planner
 from tamp.worlds.abstract import AbstractWorld, FaultConfig
 
@@ -48,6 +48,7 @@ class EpisodeSpec:
     timeout_s: float = 60.0
     max_replans: int = 20
     experiment: str = ""
+    forced_failures: ForcedFailures = "thesis"
 
 
 @dataclass(frozen=True)
@@ -95,6 +96,7 @@ def run_spec(spec: EpisodeSpec) -> EpisodeRecord:
         encoding=spec.encoding,
         timeout_s=spec.timeout_s,
         max_replans=spec.max_replans,
+        forced_failures=spec.forced_failures,
     )
     start = time.perf_counter()
     try:
@@ -177,6 +179,12 @@ class GroupStats:
     rotation_misses: int
     inserts: int
     replan_reasons: tuple[tuple[str, int], ...]
+    forced_failures: int = 0
+    pose_failures: int = 0
+    insert_attempts: int = 0
+    mean_pose_risk: float = math.nan
+    decisions: int = 0
+    decisions_as_predicted: int = 0
 
     @property
     def success_rate(self) -> float:
@@ -196,6 +204,7 @@ def summarise(records: Sequence[EpisodeRecord]) -> list[GroupStats]:
     for (experiment, planner, encoding, faults, guess), runs in groups.items():
         ok = [s for s in runs if s.success]
         costs = [s.executed_cost for s in ok]
+        attempts = sum(s.insert_attempts for s in runs)
         out.append(
             GroupStats(
                 experiment=experiment,
@@ -220,6 +229,12 @@ def summarise(records: Sequence[EpisodeRecord]) -> list[GroupStats]:
                 replan_reasons=tuple(
                     sorted(sum((Counter(dict(s.replan_reasons)) for s in runs), Counter()).items())
                 ),
+                forced_failures=sum(s.forced_failures for s in runs),
+                pose_failures=sum(s.pose_failures for s in runs),
+                insert_attempts=sum(s.insert_attempts for s in runs),
+                mean_pose_risk=sum(s.pose_risk for s in runs) / attempts if attempts else math.nan,
+                decisions=sum(s.decisions for s in runs),
+                decisions_as_predicted=sum(s.decisions_as_predicted for s in runs),
             )
         )
     return out
@@ -290,18 +305,25 @@ def _setting(g: GroupStats) -> str:
 def stats_table(stats: Sequence[GroupStats], with_experiment: bool = False) -> str:
     """The Markdown table of a list of group statistics."""
     head = ["planner", "faults", "guess", "episodes", "success", "mean cost (sd)", "replans",
-            "questions", "table obs", "planning s", "wall s", "grasp fail", "insert fail",
-            "wrong answers", "rotation > alpha", "replan reasons"]  # fmt: skip
+            "questions", "as eq. 4.22", "forced", "table obs", "planning s", "wall s",
+            "grasp fail", "insert fail", "pose miss (expected)", "wrong answers",
+            "rotation > alpha", "replan reasons"]  # fmt: skip
     if with_experiment:
         head.insert(0, "experiment")
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for g in stats:
         miss = f"{g.rotation_misses}/{g.inserts}" if g.inserts else "-"
+        agree = f"{g.decisions_as_predicted}/{g.decisions}" if g.decisions else "-"
+        pose = "-"
+        if g.insert_attempts:
+            pose = (f"{g.pose_failures}/{g.insert_attempts} "
+                    f"({g.insert_attempts * g.mean_pose_risk:.1f})")  # fmt: skip
         row = [_setting(g), g.faults, g.feedback_guess, str(g.episodes),
                f"{100 * g.success_rate:.1f}%", f"{_f(g.mean_cost)} ({_f(g.std_cost)})",
-               _f(g.mean_replans), _f(g.mean_questions), _f(g.mean_table_observations, 1),
+               _f(g.mean_replans), _f(g.mean_questions), agree, str(g.forced_failures),
+               _f(g.mean_table_observations, 1),
                _f(g.mean_planning_s), _f(g.mean_wall_s), str(g.grasp_failures),
-               str(g.insert_failures), str(g.wrong_answers), miss,
+               str(g.insert_failures), pose, str(g.wrong_answers), miss,
                ", ".join(f"{k} {n}" for k, n in g.replan_reasons) or "-"]  # fmt: skip
         if with_experiment:
             row.insert(0, g.experiment)
@@ -386,8 +408,11 @@ def render_report(
         "Success: every piece inserted within the replanning budget. Cost: the executed "
         "cost (spec formulas at execution time, failed actions included), over successful "
         "episodes. Planning s: summed planner wall time per episode. Rotation > alpha: "
-        "insertions whose fused rotation estimate was off by more than alpha (the world "
-        "does not fail them; eps_rot <= eps_max bounds this rate).",
+        "insertions whose fused rotation estimate was off by more than alpha (eps_rot <= "
+        "eps_max bounds this rate). As eq. 4.22: identity decisions (ask, or insert without "
+        "asking) that agree with eq. 4.22 on the live belief. Forced: forced failures "
+        "(thesis 4.3.4). Pose miss: insertions of the right shape that missed on pose (with "
+        "the pose-error model), against the number 1 - (1 - eps_rot)(1 - eps_xyz) predicts.",
         "",
         stats_table(stats, with_experiment=len(experiments) > 1 or "" not in experiments),
         "",

@@ -49,6 +49,21 @@ def _add_common(p: argparse.ArgumentParser, many: bool) -> None:
         "--max-replans", type=int, default=20,
         help="replanning budget; the episode fails past it (default 20)",
     )  # fmt: skip
+    p.add_argument(
+        "--forced-failures", choices=("thesis", "rise", "off"), default="thesis",
+        help="thesis: insert fails when eta >= (1+zeta)/2 and receive_feedback when eta < "
+        "(1+zeta)/2 (unless b_min forces it), each taught to the replan; rise: insert fails "
+        "only when eta rose past the threshold since planning; off: none (default thesis)",
+    )  # fmt: skip
+    p.add_argument(
+        "--pose-errors", action="store_true",
+        help="the world fails insertions with a chance growing with the position and "
+        "rotation error left in the belief (docs/domain-rules.md; default off)",
+    )  # fmt: skip
+    p.add_argument(
+        "--pose-softness", type=float, default=0.1,
+        help="width of the pose-error model's rise around the tolerance (default 0.1)",
+    )  # fmt: skip
 
 
 def add_parsers(sub: SubParsers) -> None:
@@ -122,6 +137,8 @@ def run_run(args: argparse.Namespace) -> int:
         wrong_answer_rate=args.wrong_answer_rate,
         grasp_failure_rate=args.grasp_failure_rate,
         poor_grasp_rate=args.poor_grasp_rate,
+        pose_failures=args.pose_errors,
+        pose_softness=args.pose_softness,
     )
     encoding = args.encoding or default_encoding(args.planner)
     config = ExecutiveConfig(
@@ -129,6 +146,7 @@ def run_run(args: argparse.Namespace) -> int:
         encoding=encoding,
         timeout_s=args.timeout,
         max_replans=args.max_replans,
+        forced_failures=args.forced_failures,
     )
     episode = run_episode(inst, AbstractWorld(inst, args.seed, faults), config)
     if not args.quiet:
@@ -196,7 +214,9 @@ def run_evaluate(args: argparse.Namespace) -> int:
         if guess not in ("ml", "any"):
             raise TampError(f"--feedback-guess: expected ml or any, got {guess!r}")
     faults = [
-        FaultConfig(args.noise, w, g, p)
+        FaultConfig(
+            args.noise, w, g, p, pose_failures=args.pose_errors, pose_softness=args.pose_softness
+        )
         for w, g, p in itertools.product(
             args.wrong_answer_rate, args.grasp_failure_rate, args.poor_grasp_rate
         )
@@ -213,6 +233,7 @@ def run_evaluate(args: argparse.Namespace) -> int:
             one_per_colour=args.one_per_colour,
             timeout_s=args.timeout,
             max_replans=args.max_replans,
+            forced_failures=args.forced_failures,
         )
         for (name, encoding), f, guess in itertools.product(planners, faults, args.feedback_guess)
         for seed in range(args.seed, args.seed + args.episodes)

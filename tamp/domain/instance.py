@@ -64,6 +64,10 @@ class Init:
     holding: str | None = None
     committed: tuple[Pair, ...] = ()
     confirmed: tuple[Pair, ...] = ()
+    # What forced failures taught the executive (docs/domain-rules.md): blobs that must be
+    # asked about before insertion, and blobs that asking about is pointless for.
+    must_ask: tuple[str, ...] = ()
+    never_ask: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -136,7 +140,7 @@ class Instance:
             "similarity": [list(row) for row in self.similarity],
             "params": asdict(self.params),
             "init": {
-                **asdict(self.init),
+                **{k: v for k, v in asdict(self.init).items() if v != () or k in _ALWAYS},
                 "committed": [list(p) for p in self.init.committed],
                 "confirmed": [list(p) for p in self.init.confirmed],
             },
@@ -304,6 +308,13 @@ def _pairs(x: Any, where: str) -> tuple[Pair, ...]:
     return tuple(out)
 
 
+_ALWAYS = frozenset({"committed", "confirmed"})  # written even when empty
+
+
+def _blobs(x: Any, where: str) -> tuple[str, ...]:
+    return tuple(_str(b, f"{where}[{i}]") for i, b in enumerate(_list(x, where)))
+
+
 def _init(x: Any) -> Init:
     obj = _mapping(x, "init")
     _no_unknown(obj, {f.name for f in fields(Init)}, "init.")
@@ -322,6 +333,8 @@ def _init(x: Any) -> Init:
         holding=None if holding is None else _str(holding, "init.holding"),
         committed=_pairs(obj.get("committed", []), "init.committed"),
         confirmed=_pairs(obj.get("confirmed", []), "init.confirmed"),
+        must_ask=_blobs(obj.get("must_ask", []), "init.must_ask"),
+        never_ask=_blobs(obj.get("never_ask", []), "init.never_ask"),
     )
 
 
@@ -508,6 +521,13 @@ def _validate_init(inst: Instance) -> None:
                 raise InstanceError(where, f"blob {b!r} or shape {s!r} appears twice")
             used_b.add(b)
             used_s.add(s)
+    for key, blobs in (("must_ask", init.must_ask), ("never_ask", init.never_ask)):
+        for k, b in enumerate(blobs):
+            if b not in blob_ids:
+                raise InstanceError(f"init.{key}[{k}]", f"unknown blob {b!r}")
+    both = set(init.must_ask) & set(init.never_ask)
+    if both:
+        raise InstanceError("init.never_ask", f"blobs also in init.must_ask: {sorted(both)}")
     missing = set(init.confirmed) - set(init.committed)
     if missing:
         raise InstanceError(

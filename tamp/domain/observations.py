@@ -21,7 +21,8 @@ class Outcome:
     ``success``: the action did what it should (the grasp held, the piece fitted);
     ``table``: the observation of observe_table; ``rotation_deg`` and ``similarity``
     (shape id -> value, the held blob's fresh row) come with show_blob; ``answer`` is
-    the user's reply to receive_feedback.
+    the user's reply to receive_feedback. ``pose_error``: a failed insert met its
+    cavity off pose (the shape was right; the position or rotation was not).
     """
 
     success: bool
@@ -30,3 +31,4 @@ class Outcome:
     similarity: tuple[tuple[str, float], ...] = ()
     answer: str | None = None
     message: str = ""
+    pose_error: bool = False

@@ -37,7 +37,8 @@ from unified_planning.shortcuts import BoolType, IntType, RealType, UserType
 from tamp.belief import levels
 from tamp.domain.instance import Instance
 from tamp.encodings.contexts import BeliefGraph, belief_graph
-from tamp.encodings.costs import CostMode, CostWriter, cost_scale
+from tamp.encodings.costs import CostMode, CostWriter
+from tamp.encodings.scale import cost_scale
 from tamp.encodings.split import split_costs
 
 PICKER_TARGETS = ("neutral", "show")
@@ -261,7 +262,7 @@ def _static_facts(d: _Declared) -> None:
             d.init(f["can_insert"](step))
             if d.costs:
                 d.init(d.costs["insert_cost"](step), cost(levels.cost_insert(t.eta)))
-        if t.askable:
+        if t.askable and t.blob not in d.inst.init.never_ask:
             d.init(f["can_ask"](step))
             if d.costs:
                 d.init(d.costs["ask_cost"](step), cost(levels.cost_receive_feedback(t.eta, p)))
@@ -286,8 +287,11 @@ def _initial_state(d: _Declared) -> None:
     confirmed = set(st.confirmed)
     S, b_min = d.inst.S, d.inst.params.b_min
     for i, bl in enumerate(d.inst.blobs):
+        # A forced failure taught that this blob must be asked about: only a confirmed
+        # shape clears it (as when S[d][s] <= b_min).
+        trusted = bl.id not in st.must_ask
         for j, sh in enumerate(d.inst.shapes):
-            if S[i, j] > b_min or (bl.id, sh.id) in confirmed:
+            if (trusted and S[i, j] > b_min) or (bl.id, sh.id) in confirmed:
                 d.init(f["cleared"](o[bl.id], o[sh.id]))
     for bl in d.inst.blobs:
         d.problem.add_goal(f["inserted"](o[bl.id]))

@@ -15,6 +15,8 @@ class ReplanReason(StrEnum):
     WRONG_GUESS = "wrong-guess"
     INCONSISTENT_ANSWER = "inconsistent-answer"
     INSERT_FAILED = "insert-failed"
+    POSE_MISS = "pose-miss"
+    FORCED_FAILURE = "forced-failure"
     PLAN_EXHAUSTED = "plan-exhausted"
 
 
@@ -103,6 +105,17 @@ class EpisodeSummary:
     planning_time_s: float
     wall_time_s: float
     replan_reasons: tuple[tuple[str, int], ...] = ()
+    # Forced failures (thesis 4.3.4; docs/domain-rules.md), insertions that failed on
+    # pose, and the identity decisions (ask, or insert without asking) that agree with
+    # eq. 4.22 on the live belief (ask exactly when eta >= (1 + zeta)/2 or b_min forces it).
+    forced_failures: int = 0
+    pose_failures: int = 0
+    decisions: int = 0
+    decisions_as_predicted: int = 0
+    # The chance 1 - (1 - eps_rot)(1 - eps_xyz) that each insertion misses on pose, summed
+    # over insertion attempts (its mean is the rate the observation levels promise).
+    pose_risk: float = 0.0
+    insert_attempts: int = 0
 
 
 @dataclass(frozen=True)

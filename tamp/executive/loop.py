@@ -7,11 +7,19 @@ fitted). Any failed precondition or surprise ends the plan and the executive rep
 from the belief it now has, until every piece is inserted or the replanning budget
 is spent.
 
-Beyond the domain's preconditions, an insertion the plan made without asking is
-refused when the blob's entropy has risen to the decision threshold (1 + zeta)/2 since
-the plan was made (the thesis forces INSERT to fail when eta >= (1 + zeta)/2). Only a
-rise since planning counts: the replanner has seen the new entropy, so a satisficing
-planner that still inserts directly is obeyed rather than replanned forever.
+Beyond the domain's preconditions, forced failures (end of thesis 4.3.4; the rule is
+in docs/domain-rules.md), chosen by ``ExecutiveConfig.forced_failures``:
+
+- ``thesis`` (default): on the live belief, an insertion without asking fails whenever
+  eta(d) >= (1 + zeta)/2, and receive_feedback fails whenever eta(d) < (1 + zeta)/2
+  unless b_min forces the question. Each forced failure becomes knowledge for the
+  replan (``init.must_ask`` / ``init.never_ask``: the encodings then allow only the
+  other way), so every planner, cost-blind ones included, ends up doing what eq. 4.22
+  says instead of looping to the replanning budget.
+- ``rise``: only an insertion without asking fails, and only when the blob's entropy
+  rose to the threshold since the plan was made (the replanner has seen the new
+  entropy, so a planner that still inserts directly is obeyed).
+- ``off``: no forced failures.
 """
 
 from __future__ import annotations
@@ -21,7 +29,7 @@ import time
 from collections import Counter
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Literal
 
 from tamp import belief as bq
 from tamp.belief.state import BeliefState
@@ -47,6 +55,8 @@ from tamp.planners.runner import solve
 from tamp.worlds.base import World
 
 SolveFn = Callable[[Instance, str, str, float, int | None], PlanResult]
+ForcedFailures = Literal["thesis", "rise", "off"]
+FORCED_FAILURES: tuple[ForcedFailures, ...] = ("thesis", "rise", "off")
 
 
 @dataclass(frozen=True)
@@ -58,6 +68,7 @@ class ExecutiveConfig:
     timeout_s: float = 60.0
     memory_mb: int | None = None
     max_replans: int = 20
+    forced_failures: ForcedFailures = "thesis"
 
 
 @dataclass
@@ -74,6 +85,12 @@ class _Tally:
     insert_failures: int = 0
     wrong_answers: int = 0
     rotation_misses: int = 0
+    forced: int = 0
+    pose_failures: int = 0
+    decisions: int = 0
+    as_predicted: int = 0
+    pose_risk: float = 0.0
+    insert_attempts: int = 0
     planning_s: float = 0.0
     plans: int = 0
     first_cost: float | None = None
@@ -109,7 +126,7 @@ def run_episode(
             break
         if t.first_cost is None:
             t.first_cost = result.cost
-        belief, replan = _execute_plan(belief, result.plan, world, t)
+        belief, replan = _execute_plan(belief, result.plan, world, t, cfg.forced_failures)
         if replan is not None:
             t.events.append(replan)
     success = belief.done and not failure
@@ -137,6 +154,12 @@ def run_episode(
         planning_time_s=t.planning_s,
         wall_time_s=time.perf_counter() - start,
         replan_reasons=tuple(sorted(reasons.items())),
+        forced_failures=t.forced,
+        pose_failures=t.pose_failures,
+        decisions=t.decisions,
+        decisions_as_predicted=t.as_predicted,
+        pose_risk=t.pose_risk,
+        insert_attempts=t.insert_attempts,
     )
     return Episode(summary, tuple(t.events))
 
@@ -161,15 +184,30 @@ def _plan_event(index: int, r: PlanResult, instance: dict[str, Any] | None) -> P
 
 
 def _execute_plan(
-    belief: BeliefState, plan: tuple[str, ...], world: World, t: _Tally
+    belief: BeliefState,
+    plan: tuple[str, ...],
+    world: World,
+    t: _Tally,
+    forced: ForcedFailures = "thesis",
 ) -> tuple[BeliefState, ReplanEvent | None]:
     """Execute a plan until it ends or something calls for a replan."""
     planned = belief  # the belief the plan was made from
     for text in plan:
         action = parse_action(text)
-        why = belief.check(action) or _entropy_rose(action, belief, planned)
+        why = belief.check(action)
+        if why is None and forced == "rise":
+            why = _entropy_rose(action, belief, planned)
         if why:
             return belief, ReplanEvent(t.steps, ReplanReason.PRECONDITION, f"{action}: {why}")
+        if forced == "thesis":
+            lesson = _forced_failure(action, belief)
+            if lesson is not None:
+                t.forced += 1
+                detail, belief = lesson
+                return belief, ReplanEvent(
+                    t.steps, ReplanReason.FORCED_FAILURE, f"{action}: {detail}"
+                )
+        _decision(action, belief, t)
         t.steps += 1
         cost = belief.cost(action)
         t.cost += cost
@@ -193,6 +231,38 @@ def _execute_plan(
     if belief.done:
         return belief, None
     return belief, ReplanEvent(t.steps, ReplanReason.PLAN_EXHAUSTED, "pieces remain")
+
+
+def _direct(action: DomainAction, belief: BeliefState) -> bool:
+    """An insertion the user was not asked about (its pair is not committed)."""
+    return action.name == "insert" and tuple(action.args) not in belief.committed
+
+
+def _forced_failure(action: DomainAction, belief: BeliefState) -> tuple[str, BeliefState] | None:
+    """The thesis's forced failure of ``action`` on the live belief: (why, the lesson)."""
+    if action.name not in ("insert", "receive_feedback"):
+        return None
+    blob = action.args[0]
+    threshold = bq.decision_threshold(belief.base.params)
+    eta = belief.eta(blob)
+    if _direct(action, belief) and eta >= threshold:
+        why = f"eta({blob}) = {eta:.3f} >= {threshold:.3f}: ask before inserting"
+        return why, belief.learn(must_ask=blob)
+    if action.name == "receive_feedback" and eta < threshold and not belief.feedback_forced(blob):
+        why = f"eta({blob}) = {eta:.3f} < {threshold:.3f}: asking is pointless, insert"
+        return why, belief.learn(never_ask=blob)
+    return None
+
+
+def _decision(action: DomainAction, belief: BeliefState, t: _Tally) -> None:
+    """Count an identity decision and whether eq. 4.22 on the live belief agrees with it."""
+    if action.name != "receive_feedback" and not _direct(action, belief):
+        return
+    blob = action.args[0]
+    eta = belief.eta(blob)
+    ask = eta >= bq.decision_threshold(belief.base.params) or belief.feedback_forced(blob)
+    t.decisions += 1
+    t.as_predicted += ask == (action.name == "receive_feedback")
 
 
 def _entropy_rose(action: DomainAction, now: BeliefState, planned: BeliefState) -> str | None:
@@ -228,8 +298,11 @@ def _count(
         if truth is not None and outcome.answer != truth.shape_of(action.args[0]):
             t.wrong_answers += 1  # a diagnostic only: the executive never acts on truth
     elif name == "insert":
+        t.insert_attempts += 1
+        t.pose_risk += 1.0 - (1.0 - before.eps_rot) * (1.0 - before.eps_xyz)
         if not outcome.success:
             t.insert_failures += 1
+            t.pose_failures += outcome.pose_error
         elif truth is not None and rotation is not None:
             blob, shape = action.args
             real = next(b.rotation_deg for b in truth.blobs if b.blob == blob)
@@ -275,7 +348,11 @@ def _compare(action: DomainAction, outcome: Outcome, t: _Tally) -> ReplanEvent |
         reason = None if outcome.answer == action.args[1] else ReplanReason.WRONG_GUESS
     elif name == "insert":
         expected, actual = "fits", "fitted" if outcome.success else "does not fit"
+        if outcome.pose_error:
+            actual = "missed the cavity (pose)"
         reason = None if outcome.success else ReplanReason.INSERT_FAILED
+        if outcome.pose_error:
+            reason = ReplanReason.POSE_MISS
     elif not outcome.success:
         actual = outcome.message or "failed"
         reason = ReplanReason.PRECONDITION

@@ -8,18 +8,35 @@ and the same user as far as possible.
 Choices of ours: a failed grasp leaves the piece where it was (the position belief
 stays valid) and the picker over the table; a poor grasp is a property of a grasp
 (drawn at pick, it lowers every show of that grasp, as in the thesis's figure 6.1); an
-insertion fails exactly when the shape is wrong, never for the rotation, because the
-spec's reaction to a failed insertion (S[d][s] = 0) presumes a wrong shape (the
-executive reports how often the rotation estimate was off by more than alpha instead).
+insertion of the wrong shape always fails.
+
+The pose-error model (``FaultConfig.pose_failures``, off by default) makes the right
+shape fail too, as the thesis's robot did (6.2: small displacements kept a correctly
+aligned piece from falling in). The world keeps the estimates the executive fuses from
+what it reported: the grasp is made at the fused table estimate of the piece (an error
+e_xyz from its true position, fixed at pick), and the piece is turned by the fused
+rotation of the shows since the pick (an error e_rot). Each counts by its ratio to its
+tolerance, r = e_xyz / delta and e_rot / alpha, the quantities eps_xyz and eps_rot
+bound: P(r > 1) = eps. The insertion misses with probability
+
+    1 - (1 - f(r_xyz)) (1 - f(r_rot)),   f(r) = 1 / (1 + exp(-(r - 1) / softness)),
+
+which grows with either error and is 1/2 at the tolerance, so with a small softness
+the miss rate is about 1 - (1 - eps_rot)(1 - eps_xyz) <= 2 eps_max for a plan that
+observed enough. A miss reports ``pose_error``: the executive keeps the shape, shows the
+piece again and retries; the world re-draws the in-hand offset (the piece shifted on
+the rim) from the same table belief.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from tamp.belief import wrap
+from tamp.belief import angular_difference, cyclic_fuse, posterior_variance, wrap
+from tamp.belief.state import PRIOR_MEAN
 from tamp.domain.actions import DomainAction
 from tamp.domain.instance import Instance
 from tamp.domain.observations import Outcome, TableObservation
@@ -47,6 +64,8 @@ class FaultConfig:
     grasp_failure_rate: float = 0.0
     poor_grasp_rate: float = 0.0
     poor_grasp_factor: tuple[float, float] = (0.5, 0.8)
+    pose_failures: bool = False
+    pose_softness: float = 0.1
 
     def __post_init__(self) -> None:
         if self.perception_noise < 0:
@@ -58,6 +77,8 @@ class FaultConfig:
         lo, hi = self.poor_grasp_factor
         if not 0.0 < lo <= hi <= 1.0:
             raise TampError(f"poor grasp factor must satisfy 0 < lo <= hi <= 1, got {lo}, {hi}")
+        if not 0.0 < self.pose_softness <= 10.0:
+            raise TampError(f"pose softness must lie in (0, 10], got {self.pose_softness}")
 
     @property
     def label(self) -> str:
@@ -65,9 +86,10 @@ class FaultConfig:
         poor = f"poor {self.poor_grasp_rate:g}"
         if self.poor_grasp_factor != (0.5, 0.8):
             poor += " (x{:g}-{:g})".format(*self.poor_grasp_factor)
+        pose = f", pose errors (softness {self.pose_softness:g})" if self.pose_failures else ""
         return (
             f"wrong {self.wrong_answer_rate:g}, grasp {self.grasp_failure_rate:g}, "
-            f"{poor}, noise {self.perception_noise:g}"
+            f"{poor}, noise {self.perception_noise:g}{pose}"
         )
 
 
@@ -95,8 +117,12 @@ class AbstractWorld:
         self._on_table = {b.id for b in instance.blobs}
         self._holding: str | None = None
         self._grasp_factor = 1.0
-        streams = np.random.SeedSequence(self.seed).spawn(4)
-        self._rng_table, self._rng_show, self._rng_grasp, self._rng_user = (
+        # What the executive has been told, to know the error its estimates carry.
+        self._seen: dict[str, list[np.ndarray]] = {b.id: [] for b in instance.blobs}
+        self._grasp_error = 0.0  # |fused table estimate - truth| of the held piece, at pick
+        self._rotations: list[float] = []  # the shows of the held piece since the pick
+        streams = np.random.SeedSequence(self.seed).spawn(5)
+        self._rng_table, self._rng_show, self._rng_grasp, self._rng_user, self._rng_pose = (
             np.random.default_rng(s) for s in streams
         )
 
@@ -108,6 +134,7 @@ class AbstractWorld:
                 pos = np.asarray(self._truth[b.id].position) + sigma * self._rng_table.normal(
                     size=3
                 )
+                self._seen[b.id].append(pos)
                 out.append((b.id, (float(pos[0]), float(pos[1]), float(pos[2]))))
         return TableObservation(tuple(out))
 
@@ -136,6 +163,8 @@ class AbstractWorld:
             return Outcome(False, message="the grasp missed")
         self._on_table.discard(blob)
         self._holding = blob
+        self._grasp_error = self._table_error(blob)
+        self._rotations = []
         lo, hi = cfg.poor_grasp_factor
         self._grasp_factor = lo + (hi - lo) * factor if poor < cfg.poor_grasp_rate else 1.0
         poor_note = f"poor grasp (similarity x{self._grasp_factor:.2f})"
@@ -148,6 +177,7 @@ class AbstractWorld:
         true_shape = get_shape(truth.shape)
         nu = self.instance.params.nu_obs_deg
         rotation = wrap(truth.rotation_deg + nu * self._rng_show.normal(), true_shape.period_deg)
+        self._rotations.append(rotation)
         candidates = [
             get_shape(s.id)
             for s in self.instance.shapes
@@ -161,6 +191,53 @@ class AbstractWorld:
             (c.id, round(float(v), _DECIMALS)) for c, v in zip(candidates, row, strict=True)
         )
         return Outcome(True, rotation_deg=rotation, similarity=similarity)
+
+    def _table_error(self, blob: str) -> float:
+        """|fused table estimate - truth| of a blob, as the executive fuses it (4.6)."""
+        p = self.instance.params
+        seen = self._seen[blob]
+        if not seen:
+            return math.inf
+        truth = np.asarray(self._truth[blob].position)
+        total = np.sum(seen, axis=0)
+        if p.sigma0 is None:  # an infinite prior: the estimate is the mean observation
+            return float(np.linalg.norm(total / len(seen) - truth))
+        w_prior, w_obs = 1.0 / p.sigma0**2, 1.0 / p.sigma_obs**2
+        estimate = (w_prior * np.asarray(PRIOR_MEAN) + w_obs * total) / (
+            w_prior + w_obs * len(seen)
+        )
+        return float(np.linalg.norm(estimate - truth))
+
+    def _pose_miss(self, blob: str) -> str:
+        """Draw whether the insertion misses on pose; the reason, or "" when it goes in."""
+        p, cfg = self.instance.params, self.config
+        truth = self._truth[blob]
+        period = get_shape(truth.shape).period_deg
+        mean, var = 0.0, math.inf
+        for theta in self._rotations:
+            mean, var = cyclic_fuse(mean, var, theta, p.nu_obs_deg**2, period)
+        rot_error = abs(angular_difference(mean, truth.rotation_deg, period))
+        if not self._rotations:
+            rot_error = math.inf
+        r_xyz, r_rot = self._grasp_error / p.delta, rot_error / p.alpha_deg
+
+        def f(r: float) -> float:
+            z = (r - 1.0) / cfg.pose_softness
+            return 1.0 if z > 700 else 1.0 / (1.0 + math.exp(-z))
+
+        miss = 1.0 - (1.0 - f(r_xyz)) * (1.0 - f(r_rot))
+        if self._rng_pose.random() >= miss:
+            return ""
+        why = (
+            f"{blob} missed the cavity: position off {1000 * self._grasp_error:.1f} mm "
+            f"(r = {r_xyz:.2f}), rotation off {rot_error:.1f} deg (r = {r_rot:.2f})"
+        )
+        # The piece shifted on the rim: a fresh in-hand offset, as good as the table belief.
+        k = len(self._seen[blob])
+        sigma_k = math.sqrt(posterior_variance(k, p.sigma_obs, p.sigma0)) if k else math.inf
+        self._grasp_error = float(np.linalg.norm(sigma_k * self._rng_pose.normal(size=3)))
+        self._rotations = []
+        return why
 
     def _feedback(self, blob: str) -> Outcome:
         true = self._truth[blob].shape
@@ -179,6 +256,10 @@ class AbstractWorld:
             return Outcome(False, message=f"cannot insert {blob}: not held")
         if self._truth[blob].shape != shape:
             return Outcome(False, message=f"{blob} does not fit the {shape} cavity")
+        if self.config.pose_failures:
+            miss = self._pose_miss(blob)
+            if miss:
+                return Outcome(False, message=miss, pose_error=True)
         self._holding = None
         self._remaining.discard(shape)
         return Outcome(True)

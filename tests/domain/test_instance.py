@@ -273,7 +273,7 @@ def test_defaults_applied_when_omitted() -> None:
         0.5,
         1.0,
         4,
-        2,
+        None,  # the levels are derived (belief.levels.k_max); a number caps them
         "ml",
     )
     i = inst.init

@@ -18,9 +18,9 @@ from unified_planning.io import PDDLReader
 from tamp.domain.examples import EXAMPLES, example
 from tamp.domain.generate import generate
 from tamp.domain.instance import Instance
-from tamp.encodings.costs import cost_scale
 from tamp.encodings.export import all_example_files, export
 from tamp.encodings.ground import GroundAction
+from tamp.encodings.scale import cost_scale
 from tamp.encodings.split import original_name
 from tamp.planners.runner import solve, validate
 
