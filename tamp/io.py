@@ -131,11 +131,23 @@ def _no_constant(name: str) -> float:
     raise ValueError(f"{name} is not a JSON number")
 
 
+def _unique(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for key, value in pairs:
+        if key in out:
+            raise ValueError(f"key {key[:40]!r} appears twice in one object")
+        out[key] = value
+    return out
+
+
 def parse_json(text: str, source: str) -> Any:
-    """Parse JSON text strictly: bounded nesting and integers, no NaN or Infinity literals."""
+    """Parse JSON text strictly: bounded nesting and integers, no NaN or Infinity literals,
+    no key twice in one object."""
     check_nesting(text, source)
     try:
-        return json.loads(text, parse_int=_bounded_int, parse_constant=_no_constant)
+        return json.loads(
+            text, parse_int=_bounded_int, parse_constant=_no_constant, object_pairs_hook=_unique
+        )
     except json.JSONDecodeError as e:
         raise InputError(source, f"invalid JSON at line {e.lineno}: {e.msg}") from None
     except (ValueError, RecursionError) as e:

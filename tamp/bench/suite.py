@@ -27,6 +27,7 @@ raised before anything runs.
 from __future__ import annotations
 
 import itertools
+import math
 import re
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, replace
@@ -35,18 +36,44 @@ from typing import Any
 
 import yaml
 
+from tamp.domain.bounds import RANGES
 from tamp.domain.generate import generate
 from tamp.domain.instance import COLOURS, Instance
 from tamp.domain.params import DEFAULT_NOISE, FeedbackGuess, Params
 from tamp.domain.shapes import SHAPES, shapes_of_colour
 from tamp.errors import TampError
+from tamp.io import InputError, check_nesting, read_text
 from tamp.planners.registry import ENCODINGS, PLANNERS, Encoding
 
 DOMAIN = "shape-sorter"
 _DEFAULTS = Params()
 _TOP_KEYS = ("name", "description", "grid", "planners", "encodings", "timeout", "memory_mb")
 _GRID_KEYS = ("pieces", "colours", "noise", "zeta", "b_min", "rho", "feedback_guess", "seeds")
+MAX_POINTS = 100_000  # grid points of one suite (and values of one range)
+MAX_SEED = 2**32 - 1  # numpy's seed range
+MIN_TIMEOUT_S, MAX_TIMEOUT_S = 0.1, 7 * 24 * 3600.0
+MIN_MEMORY_MB, MAX_MEMORY_MB = 64, 16 * 1024 * 1024
+MAX_SUITE_BYTES = 1024 * 1024
 _RANGE = re.compile(r"^\s*(-?\d+)\s*\.\.\s*(-?\d+)\s*$")
+
+
+class _StrictLoader(yaml.SafeLoader):
+    """PyYAML's safe loader, refusing a key given twice in one mapping."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
+        seen: set[Any] = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)  # type: ignore[no-untyped-call]
+            try:
+                twice = key in seen
+            except TypeError:  # an unhashable key; the base class says so
+                break
+            if twice:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"key {key!r:.40} appears twice", key_node.start_mark
+                )
+            seen.add(key)
+        return super().construct_mapping(node, deep)
 
 
 class SuiteError(TampError):
@@ -140,14 +167,18 @@ class Suite:
 def load_suite(path: str | Path) -> Suite:
     """Read and check a suite file; any problem is a ``SuiteError`` naming file and key."""
     source = str(path)
+    try:  # a regular file, bounded in size and flow nesting, strict UTF-8
+        text = read_text(path, MAX_SUITE_BYTES)
+        check_nesting(text, source)
+    except InputError as e:
+        raise SuiteError(source, "<file>", str(e).split(": ", 1)[1]) from None
     try:
-        text = Path(path).read_text()
-    except OSError as e:
-        raise SuiteError(source, "<file>", f"cannot read: {e.strerror}") from None
-    try:
-        data = yaml.safe_load(text)
+        data = yaml.load(text, Loader=_StrictLoader)  # a SafeLoader: no tags run code
     except yaml.YAMLError as e:
         raise SuiteError(source, "<file>", f"invalid YAML: {e}".replace("\n", " ")) from None
+    except (RecursionError, ValueError) as e:  # block nesting too deep, an absurd literal
+        why = "nested too deep" if isinstance(e, RecursionError) else str(e)
+        raise SuiteError(source, "<file>", f"invalid YAML: {why}") from None
     return parse_suite(data, source)
 
 
@@ -162,6 +193,10 @@ def parse_suite(data: Any, source: str = "<suite>") -> Suite:
     for required in ("pieces", "seeds"):
         if required not in grid:
             raise SuiteError(source, f"grid.{required}", "is required")
+
+    sizes = [len(_expand(grid.get(key, [None]), f"grid.{key}", source)) for key in _GRID_KEYS]
+    if math.prod(sizes) > MAX_POINTS:  # counted before a single point is made
+        raise SuiteError(source, "grid", f"has {math.prod(sizes)} points, more than {MAX_POINTS}")
 
     def axis(key: str, parse: Callable[[Any, str], Any], default: Any) -> list[Any]:
         where = f"grid.{key}"
@@ -203,12 +238,16 @@ def parse_suite(data: Any, source: str = "<suite>") -> Suite:
 
     pieces = axis("pieces", int_in(1, len(SHAPES)), None)
     colours = axis("colours", lambda v, w: _colours(v, w, source), "all")
-    noise = axis("noise", check(lambda x: x >= 0, "must be non-negative"), DEFAULT_NOISE)
+    noise = axis("noise", check(lambda x: 0 <= x <= 1, "must lie in [0, 1]"), DEFAULT_NOISE)
     zeta = axis("zeta", check(lambda x: 0 <= x <= 1, "must lie in [0, 1]"), _DEFAULTS.zeta)
     b_min = axis("b_min", check(lambda x: 0 <= x <= 1, "must lie in [0, 1]"), _DEFAULTS.b_min)
-    rho = axis("rho", check(lambda x: x >= 0, "must be non-negative"), _DEFAULTS.rho)
+    rho_lo, rho_hi, _ = RANGES["rho"]
+    rho = axis(
+        "rho", check(lambda x: rho_lo <= x <= rho_hi, f"must lie in [{rho_lo:g}, {rho_hi:g}]"),
+        _DEFAULTS.rho,
+    )  # fmt: skip
     fb = axis("feedback_guess", guess, _DEFAULTS.feedback_guess)
-    seeds = axis("seeds", int_in(0, None), None)
+    seeds = axis("seeds", int_in(0, MAX_SEED), None)
 
     for n, cs in itertools.product(pieces, colours):
         room = _pool_size(cs)
@@ -263,16 +302,29 @@ def check_encodings(raw: Any, source: str, key: str) -> tuple[Encoding, ...]:
 
 def check_timeout(value: Any, source: str, key: str) -> float:
     x = _number(value, key, source)
-    if x <= 0:
-        raise SuiteError(source, key, f"must be positive seconds, got {_show(value)}")
+    if not MIN_TIMEOUT_S <= x <= MAX_TIMEOUT_S:
+        raise SuiteError(
+            source,
+            key,
+            f"must be seconds in [{MIN_TIMEOUT_S:g}, {MAX_TIMEOUT_S:g}], got {_show(value)}",
+        )
     return x
 
 
 def check_memory(value: Any, source: str, key: str) -> int | None:
     if value is None:
         return None
-    if isinstance(value, bool) or not isinstance(value, int) or value < 64:
-        raise SuiteError(source, key, f"must be an integer number of MB >= 64, got {_show(value)}")
+    if (
+        isinstance(value, bool)
+        or not isinstance(value, int)
+        or not MIN_MEMORY_MB <= value <= MAX_MEMORY_MB
+    ):
+        raise SuiteError(
+            source,
+            key,
+            f"must be an integer number of MB in {MIN_MEMORY_MB}..{MAX_MEMORY_MB}, "
+            f"got {_show(value)}",
+        )
     return value
 
 
@@ -308,9 +360,15 @@ def _no_unknown(data: Mapping[Any, Any], allowed: Sequence[str], prefix: str, so
 def _expand(raw: Any, where: str, source: str) -> list[Any]:
     """A list stays a list, a scalar becomes one value, "a..b" an inclusive integer range."""
     if isinstance(raw, str) and (m := _RANGE.match(raw)):
+        if max(len(m.group(1)), len(m.group(2))) > 20:
+            raise SuiteError(source, where, f"range bounds too long: {_show(raw)}")
         lo, hi = int(m.group(1)), int(m.group(2))
         if lo > hi:
             raise SuiteError(source, where, f"empty range {raw!r}")
+        if hi - lo + 1 > MAX_POINTS:  # checked before the range is expanded
+            raise SuiteError(
+                source, where, f"range {raw!r} has {hi - lo + 1} values, more than {MAX_POINTS}"
+            )
         return list(range(lo, hi + 1))
     if isinstance(raw, list):
         return raw
@@ -322,7 +380,13 @@ def _expand(raw: Any, where: str, source: str) -> list[Any]:
 def _number(v: Any, where: str, source: str) -> float:
     if isinstance(v, bool) or not isinstance(v, int | float):
         raise SuiteError(source, where, f"must be a number, got {_show(v)}")
-    return float(v)
+    try:
+        x = float(v)
+    except OverflowError:
+        x = math.inf
+    if not math.isfinite(x):
+        raise SuiteError(source, where, f"must be a finite number, got {_show(v)}")
+    return x
 
 
 def _text(v: Any, where: str, source: str) -> str:

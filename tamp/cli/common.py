@@ -12,6 +12,7 @@ from the light modules (``tamp.domain.params``, ``tamp.domain.colours``,
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from collections.abc import Callable
 from typing import Any
@@ -49,6 +50,84 @@ def run_guarded(name: str, command: Command, args: argparse.Namespace) -> int:
         kill_descendants()
 
 
+# ----------------------------------------------------------------------------- option types
+# argparse ``type=`` functions: a bad value is argparse's one-line usage error, exit 2.
+
+MIN_SECONDS, MAX_SECONDS = 0.1, 7 * 24 * 3600.0
+MAX_SEED = 2**32 - 1  # numpy's seed range
+
+
+def _finite(text: str) -> float:
+    try:
+        x = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not math.isfinite(x):
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
+    return x
+
+
+def _integer(text: str) -> int:
+    if len(text.strip()) > 20:
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text[:30]!r}...")
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+
+
+def seconds(text: str) -> float:
+    """A time limit: finite, at least 0.1 s, at most a week."""
+    x = _finite(text)
+    if not MIN_SECONDS <= x <= MAX_SECONDS:
+        raise argparse.ArgumentTypeError(
+            f"expected seconds in [{MIN_SECONDS:g}, {MAX_SECONDS:g}], got {text!r}"
+        )
+    return x
+
+
+def megabytes(text: str) -> int:
+    """A memory limit in MB: an integer from 64."""
+    x = _integer(text)
+    if not 64 <= x <= 16 * 1024 * 1024:
+        raise argparse.ArgumentTypeError(f"expected MB in 64..{16 * 1024 * 1024}, got {text!r}")
+    return x
+
+
+def int_in(lo: int, hi: int) -> Callable[[str], int]:
+    """An integer in lo..hi."""
+
+    def parse(text: str) -> int:
+        x = _integer(text)
+        if not lo <= x <= hi:
+            raise argparse.ArgumentTypeError(f"expected an integer in {lo}..{hi}, got {text!r}")
+        return x
+
+    parse.__name__ = "integer"
+    return parse
+
+
+def seed(text: str) -> int:
+    """A random seed: an integer in 0..2**32-1."""
+    return int_in(0, MAX_SEED)(text)
+
+
+def probability(text: str) -> float:
+    """A number in [0, 1] (a rate, a noise std on similarities in [0, 1])."""
+    x = _finite(text)
+    if not 0 <= x <= 1:
+        raise argparse.ArgumentTypeError(f"expected a number in [0, 1], got {text!r}")
+    return x
+
+
+def probabilities(text: str) -> list[float]:
+    """A comma-separated list of numbers in [0, 1]."""
+    values = [probability(x) for x in text.split(",") if x.strip()]
+    if not values:
+        raise argparse.ArgumentTypeError("expected at least one number")
+    return values
+
+
 def words(text: str) -> list[str]:
     """A comma-separated list of names."""
     return [x.strip() for x in text.split(",") if x.strip()]
@@ -80,8 +159,9 @@ def add_noise(p: argparse.ArgumentParser, help_text: str) -> None:
     from tamp.domain.params import DEFAULT_NOISE
 
     p.add_argument(
-        "--noise", type=float, default=DEFAULT_NOISE, help=f"{help_text} (default {DEFAULT_NOISE})"
-    )
+        "--noise", type=probability, default=DEFAULT_NOISE,
+        help=f"{help_text} (default {DEFAULT_NOISE})",
+    )  # fmt: skip
 
 
 def add_planner(p: argparse.ArgumentParser, default: str | None) -> None:
@@ -102,12 +182,14 @@ def add_planner(p: argparse.ArgumentParser, default: str | None) -> None:
 
 
 def add_timeout(p: argparse.ArgumentParser, what: str = "seconds") -> None:
-    p.add_argument("--timeout", type=float, default=60.0, help=f"{what} (default 60)")
+    p.add_argument("--timeout", type=seconds, default=60.0, help=f"{what} (default 60)")
 
 
 def add_executors(p: argparse.ArgumentParser) -> None:
     """``--jobs`` and ``--scheduler``: where the runs execute."""
-    p.add_argument("--jobs", type=int, default=1, help="parallel local workers (default 1)")
+    p.add_argument(
+        "--jobs", type=int_in(1, 1024), default=1, help="parallel local workers (default 1)"
+    )
     p.add_argument(
         "--scheduler", default=None,
         help="tcp://HOST:PORT of a Dask scheduler to run on instead of local workers "

@@ -9,7 +9,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from tamp.cli.common import EXIT_FAILED, EXIT_OK, SubParsers
+from tamp.cli.common import EXIT_FAILED, EXIT_OK, SubParsers, int_in, megabytes, seconds
 
 if TYPE_CHECKING:
     from tamp.bench.experiment import Settings
@@ -52,21 +52,21 @@ def configure_parser(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--timeout",
-        type=float,
+        type=seconds,
         default=None,
         metavar="S",
         help="wall-time limit per run in seconds (default: the suite's, else 60)",
     )
     p.add_argument(
         "--memory",
-        type=int,
+        type=megabytes,
         default=None,
         metavar="MB",
         help="address-space limit per run in MB (default: the suite's, else none)",
     )
     p.add_argument(
         "--jobs",
-        type=int,
+        type=int_in(0, 1024),
         default=None,
         metavar="N",
         help="runs at once: the local pool size (default 1); with --scheduler the most runs "

@@ -12,12 +12,17 @@ from pathlib import Path
 from tamp.cli.common import (
     EXIT_FAILED,
     EXIT_OK,
+    MAX_SEED,
     SubParsers,
     add_colours,
     add_executors,
     add_noise,
     add_planner,
-    floats,
+    int_in,
+    probabilities,
+    probability,
+    seconds,
+    seed,
     words,
 )
 from tamp.errors import TampError
@@ -27,7 +32,7 @@ def _add_common(p: argparse.ArgumentParser, many: bool) -> None:
     """Options shared by run and evaluate; ``many``: rates take comma-separated lists."""
     add_colours(p)
     add_noise(p, "std of the perception noise on similarities, at generation and at every show")
-    kind = floats if many else float
+    kind = probabilities if many else probability
     plural = " (comma-separated list: one setting each)" if many else ""
     p.add_argument(
         "--wrong-answer-rate", type=kind, default=[0.0] if many else 0.0,
@@ -43,10 +48,10 @@ def _add_common(p: argparse.ArgumentParser, many: bool) -> None:
         f"0.5-0.8{plural} (default 0)",
     )  # fmt: skip
     p.add_argument(
-        "--timeout", type=float, default=60.0, help="seconds per planning call (default 60)"
+        "--timeout", type=seconds, default=60.0, help="seconds per planning call (default 60)"
     )
     p.add_argument(
-        "--max-replans", type=int, default=20,
+        "--max-replans", type=int_in(0, 1000), default=20,
         help="replanning budget; the episode fails past it (default 20)",
     )  # fmt: skip
     p.add_argument(
@@ -92,10 +97,13 @@ def add_run_parser(subparsers: SubParsers) -> argparse.ArgumentParser:
         help="a truth-bearing instance JSON to run instead of generating one",
     )  # fmt: skip
     r.add_argument(
-        "--pieces", type=int, default=None, help="generate an instance of N pieces (1..10)"
+        "--pieces",
+        type=int_in(1, 10),
+        default=None,
+        help="generate an instance of N pieces (1..10)",
     )
     r.add_argument(
-        "--seed", type=int, default=0,
+        "--seed", type=seed, default=0,
         help="seeds the generated instance and the world's randomness (default 0)",
     )  # fmt: skip
     add_planner(r, default="fast-downward")
@@ -168,9 +176,11 @@ def add_evaluate_parser(subparsers: SubParsers) -> argparse.ArgumentParser:
         "parallel, and write report.md (Markdown tables), summary.png and episodes.jsonl "
         "into OUTDIR. Episode seeds are SEED..SEED+E-1, the same for every setting.",
     )
-    e.add_argument("--pieces", type=int, required=True, help="pieces per episode (1..10)")
-    e.add_argument("--episodes", type=int, default=20, help="episodes per setting (default 20)")
-    e.add_argument("--seed", type=int, default=0, help="first episode seed (default 0)")
+    e.add_argument("--pieces", type=int_in(1, 10), required=True, help="pieces per episode (1..10)")
+    e.add_argument(
+        "--episodes", type=int_in(1, 100_000), default=20, help="episodes per setting (default 20)"
+    )
+    e.add_argument("--seed", type=seed, default=0, help="first episode seed (default 0)")
     e.add_argument(
         "--one-per-colour", action="store_true",
         help="keep one random piece of each colour (--pieces is then ignored)",
@@ -205,6 +215,8 @@ def run_evaluate(args: argparse.Namespace) -> int:
 
     if args.episodes < 1:
         raise TampError(f"--episodes must be at least 1, got {args.episodes}")
+    if args.seed + args.episodes - 1 > MAX_SEED:
+        raise TampError(f"--seed {args.seed} + --episodes {args.episodes} pass seed {MAX_SEED}")
     planners = []
     for item in args.planners:
         name, _, encoding = item.partition(":")

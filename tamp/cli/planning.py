@@ -14,6 +14,9 @@ from tamp.cli.common import (
     add_noise,
     add_planner,
     add_timeout,
+    int_in,
+    megabytes,
+    seed,
 )
 from tamp.errors import TampError
 
@@ -27,8 +30,8 @@ def add_parsers(sub: SubParsers) -> None:
         description="Pick N of the ten shapes, hide them behind blobs d1..dN and draw "
         "similarities from the outline confusion model. Same arguments, same bytes.",
     )
-    g.add_argument("--pieces", type=int, required=True, help="number of pieces N (1..10)")
-    g.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    g.add_argument("--pieces", type=int_in(1, 10), required=True, help="number of pieces N (1..10)")
+    g.add_argument("--seed", type=seed, default=0, help="random seed (default 0)")
     add_colours(g)
     add_noise(g, "std of the perception noise added to each similarity (synthetic model only)")
     g.add_argument(
@@ -64,7 +67,9 @@ def add_parsers(sub: SubParsers) -> None:
         help="classical PDDL with action costs, or the HTN (default classical)",
     )  # fmt: skip
     add_timeout(p)
-    p.add_argument("--memory", type=int, default=None, help="memory limit in MB (default none)")
+    p.add_argument(
+        "--memory", type=megabytes, default=None, help="memory limit in MB (default none)"
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     p.set_defaults(run=run_plan)
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from tamp.cli.common import EXIT_OK, SubParsers
+from tamp.cli.common import EXIT_OK, SubParsers, int_in, seconds
 
 
 def add_parsers(sub: SubParsers) -> None:
@@ -26,9 +26,11 @@ def add_parsers(sub: SubParsers) -> None:
     v.add_argument(
         "--host", default=None, help="interface Meshcat listens on (default localhost; '*': all)"
     )
-    v.add_argument("--port", type=int, default=None, help="port (default: first free from 7000)")
     v.add_argument(
-        "--duration", type=float, default=None, help="stop after S seconds (default: Ctrl-C)"
+        "--port", type=int_in(1, 65535), default=None, help="port (default: first free from 7000)"
+    )
+    v.add_argument(
+        "--duration", type=seconds, default=None, help="stop after S seconds (default: Ctrl-C)"
     )
     v.set_defaults(run=run_view)
 

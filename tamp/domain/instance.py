@@ -21,9 +21,11 @@ import numpy as np
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import maximum_bipartite_matching
 
+from tamp.domain.bounds import MAX_LEVEL, MIN_SIMILARITY, RANGES, levels_error, range_error
 from tamp.domain.params import Params
 from tamp.domain.shapes import COLOURS, SHAPES
 from tamp.errors import InstanceError
+from tamp.io import InputError, load_json, parse_json, write_atomic
 
 # The contract fixes the shapes and their colours (docs/domain.md section 1).
 SHAPE_COLOURS: Mapping[str, str] = MappingProxyType({s.id: s.colour for s in SHAPES})
@@ -166,16 +168,10 @@ class Instance:
 def load(path: str | Path) -> Instance:
     """Read and validate an instance file; errors name the file, field and value."""
     path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as e:
-        raise InstanceError("<file>", f"cannot read: {e.strerror}", str(path)) from None
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as e:
-        raise InstanceError(
-            "<file>", f"invalid JSON at line {e.lineno}: {e.msg}", str(path)
-        ) from None
+    try:  # a regular file, bounded in size and nesting, strict UTF-8 and strict JSON
+        data = load_json(path)
+    except InputError as e:
+        raise InstanceError("<file>", str(e).split(": ", 1)[1], str(path)) from None
     try:
         return from_dict(data)
     except InstanceError as e:
@@ -183,7 +179,11 @@ def load(path: str | Path) -> Instance:
 
 
 def loads(text: str) -> Instance:
-    return from_dict(json.loads(text))
+    try:
+        data = parse_json(text, "<text>")
+    except InputError as e:
+        raise InstanceError("<text>", str(e).split(": ", 1)[1]) from None
+    return from_dict(data)
 
 
 def dumps(instance: Instance) -> str:
@@ -192,11 +192,7 @@ def dumps(instance: Instance) -> str:
 
 def dump(instance: Instance, path: str | Path) -> None:
     """Write atomically: a crash never leaves a half-written instance file."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(path.suffix + ".tmp")
-    tmp.write_text(dumps(instance))
-    tmp.replace(path)
+    write_atomic(path, dumps(instance))
 
 
 def from_dict(data: Any) -> Instance:
@@ -385,7 +381,7 @@ def _validate_ids(inst: Instance) -> None:
         )
     seen: set[str] = set()
     for i, b in enumerate(inst.blobs):
-        if not _ID_RE.match(b.id) or b.id in _RESERVED:
+        if not _ID_RE.fullmatch(b.id) or b.id in _RESERVED:
             raise InstanceError(
                 f"blobs[{i}].id",
                 f"must be a lower-case identifier that is not a shape or pose name, got {b.id!r}",
@@ -435,6 +431,16 @@ def _validate_params(p: Params) -> None:
 
 def _validate_similarity(inst: Instance) -> None:
     n = inst.n
+    # Ranges the maths handles in floating point and the encodings in bounded size
+    # (tamp.domain.bounds; stated in docs/limits.md).
+    for name in RANGES:
+        value = getattr(p, name)
+        why = None if value is None else range_error(name, value)
+        if why:
+            raise InstanceError(f"params.{name}", why)
+    levels = levels_error(p)
+    if levels:
+        raise InstanceError(f"params.{levels[0]}", levels[1])
     if len(inst.similarity) != n:
         raise InstanceError(
             "similarity", f"must have {n} rows (one per blob), got {len(inst.similarity)}"
@@ -450,6 +456,8 @@ def _validate_similarity(inst: Instance) -> None:
                 raise InstanceError(
                     where,
                     f"must be 0 across colours ({inst.blobs[i].id} is {inst.blobs[i].colour}, "
+            if 0.0 < v < MIN_SIMILARITY:
+                raise InstanceError(where, f"must be 0 or at least {MIN_SIMILARITY:g}, got {v!r}")
                     f"{inst.shapes[j].id} is {inst.shapes[j].colour}), got {v!r}",
                 )
     # Each colour block needs a perfect matching on the support of S (and of the
@@ -492,6 +500,11 @@ def _validate_init(inst: Instance) -> None:
         raise InstanceError(
             "init.picker", f"must be one of {', '.join(PICKER_POSES)}, got {init.picker!r}"
         )
+    for key in ("table_observations", "rotation_observations"):
+        if getattr(init, key) > MAX_LEVEL:
+            raise InstanceError(
+                f"init.{key}", f"must be at most {MAX_LEVEL}, got {getattr(init, key)}"
+            )
     if init.catcher != "neutral" and not (
         init.catcher.startswith("cavity:") and init.catcher[7:] in SHAPE_COLOURS
     ):

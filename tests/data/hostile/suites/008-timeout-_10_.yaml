@@ -1,0 +1,7 @@
+name: hostile
+grid:
+  pieces: [1]
+  seeds: [1]
+planners: [tamp-htn]
+encodings: [htn]
+timeout: '10'

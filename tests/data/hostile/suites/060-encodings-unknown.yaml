@@ -1,0 +1,7 @@
+name: hostile
+grid:
+  pieces: [1]
+  seeds: [1]
+planners: [tamp-htn]
+encodings: [pddl3]
+timeout: 10

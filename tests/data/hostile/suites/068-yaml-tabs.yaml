@@ -1,0 +1,2 @@
+grid:
+	pieces: [1]
