@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import numpy.typing as npt
@@ -20,8 +20,9 @@ from pydrake.multibody.tree import RigidBody
 from tamp.motion import poses
 from tamp.motion.ik import FrameGoal, IkSolver
 from tamp.motion.library import PoseLibrary
-from tamp.motion.model import ENV_MARGIN, ArmModel, StationGeometry, vec
+from tamp.motion.model import ENV_MARGIN, ArmModel
 from tamp.motion.poses import Candidate
+from tamp.motion.station_geometry import StationGeometry, vec
 from tamp.motion.types import (
     CATCHER_POSES,
     PICKER_POSES,
@@ -86,7 +87,19 @@ class GoalResolver:
         self.geometry = geometry
         self.library = library
         self.rng = rng
-        self.squeeze = {shape: poses.squeeze_angle(shape) for shape in poses.cavity_ids()}
+        self.cavities = poses.cavity_ids()
+        self.squeeze = {shape: poses.squeeze_angle(shape) for shape in self.cavities}
+        self.yaws: dict[str | None, tuple[list[float], list[float]]] = {
+            shape: poses.grasp_yaws(
+                TablePiece("", 0.0, 0.0, 0.0, shape),
+                None if shape is None else self.squeeze[shape],
+            )
+            for shape in [*self.cavities, None]
+        }
+
+    def _yaws(self, piece: TablePiece) -> tuple[list[float], list[float]]:
+        """``poses.grasp_yaws`` of the piece's shape (they do not depend on its pose)."""
+        return self.yaws[piece.shape]
 
     # --- helpers ----------------------------------------------------------------------------
 
@@ -174,12 +187,11 @@ class GoalResolver:
             )
         return self._insert(model, state, shape, q0, kind is PoseKind.INSERT, deadline)
 
-    @staticmethod
-    def _cavity(target: Target) -> str:
-        if target.cavity not in poses.cavity_ids():
+    def _cavity(self, target: Target) -> str:
+        if target.cavity is None or target.cavity not in self.cavities:
             raise MotionError(
                 MotionFailure.INVALID,
-                f"unknown cavity {target.cavity!r} (cavities: {', '.join(poses.cavity_ids())})",
+                f"unknown cavity {target.cavity!r} (cavities: {', '.join(self.cavities)})",
             )
         return target.cavity
 
@@ -258,8 +270,7 @@ class GoalResolver:
                 f"({piece.x:.3f}, {piece.y:.3f}) (the reachable table region is about "
                 "x 0.55..0.90, y -0.30..0.55)",
             )
-        squeeze = self.squeeze.get(piece.shape) if piece.shape is not None else 0.0
-        preferred, fallback = poses.grasp_yaws(piece, squeeze)
+        preferred, fallback = self._yaws(piece)
         for yaws in (preferred, fallback):
             options: list[tuple[Candidate, Array | None]] = []
             for yaw in yaws:
@@ -273,16 +284,19 @@ class GoalResolver:
                         if abs(p[6] - g[6]) < math.pi:
                             options.append((Candidate(p, yaw), g))
             options.sort(key=lambda o: float(np.linalg.norm(o[0].q - q0)))
-            for cand, grasp_q in options:
-                if grasp_q is not None:
-                    ok = self._clear(model, cand.q, []) and self._clear(
-                        model, grasp_q, relax, GRASP_SLACK
-                    )
-                else:
-                    ok = self._clear(model, cand.q, relax)
-                if ok:
-                    return Resolved(cand.q, relax if not pre else [],
-                                    self._held(piece, cand.held_yaw), solves)  # fmt: skip
+            nominal = model.padding.copy()
+            with model.relaxed(relax):
+                for cand, grasp_q in options:
+                    if grasp_q is None:
+                        ok = model.clearance(cand.q) >= 0.0
+                    else:  # the pre-grasp with every margin, the grasp below it relaxed
+                        ok = (
+                            model.clearance(cand.q, nominal) >= 0.0
+                            and model.clearance(grasp_q) >= GRASP_SLACK
+                        )
+                    if ok:
+                        return Resolved(cand.q, relax if not pre else [],
+                                        self._held(piece, cand.held_yaw), solves)  # fmt: skip
         # No roll of the analytic posture is clear: ask IK to move the arm itself.
         solver = self.solvers[model.arm]
         assert model.tcp is not None
@@ -320,8 +334,7 @@ class GoalResolver:
         if R[2, 2] > -0.99 or np.linalg.norm(X.translation() - above) > NEAR:
             return None
         yaw = math.atan2(R[1, 0], R[0, 0]) - math.radians(piece.yaw_deg)
-        squeeze = self.squeeze.get(piece.shape) if piece.shape is not None else 0.0
-        preferred, fallback = poses.grasp_yaws(piece, squeeze)
+        preferred, fallback = self._yaws(piece)
         rolls = [a for a in preferred + fallback if abs(poses.wrap(a - yaw)) < 0.02]
         if not rolls:
             return None
@@ -389,7 +402,9 @@ class GoalResolver:
         assert state.held is not None and model.tcp is not None
         X_WC = self.cavity_pose(state, shape)
         extra = 0.0 if final else poses.PRE_INSERT_DISTANCE
-        goals = poses.insertion_tcp_poses(X_WC, state.held, poses.INSERT_STANDOFF + extra)
+        # The piece is inserted as the cavity's shape (what the plan believes it is).
+        held = replace(state.held, shape=shape)
+        goals = poses.insertion_tcp_poses(X_WC, held, poses.INSERT_STANDOFF + extra)
         relax = self.insert_relax(model) if final else []
         seeds = self.library.insert if final else self.library.pre_insert
         solver = self.solvers[model.arm]
@@ -397,7 +412,7 @@ class GoalResolver:
         # The cached postures, nearest first, each solved for the goal's position and axis
         # (shared by the symmetric equivalents when the piece sits at the TCP); the first
         # posture with a clear roll wins, the roll nearest the current joint 7.
-        order = sorted([*seeds, q0], key=lambda q: float(np.linalg.norm(q - q0)))
+        order = [*sorted(seeds, key=lambda q: float(np.linalg.norm(q - q0))), q0]
         for seed in order:
             options: list[Array] = []
             bases: dict[tuple[float, ...], Array | None] = {}

@@ -21,7 +21,8 @@ from pydrake.multibody.inverse_kinematics import InverseKinematics
 from pydrake.multibody.tree import Frame
 from pydrake.solvers import SnoptSolver, SolverOptions
 
-from tamp.motion.model import ENV_MARGIN, JOINT_MARGIN, ArmModel, vec
+from tamp.motion.model import ENV_MARGIN, JOINT_MARGIN, ArmModel
+from tamp.motion.station_geometry import vec
 
 Array = npt.NDArray[np.float64]
 

@@ -23,7 +23,8 @@ from tamp.domain.shapes import PIECE_HEIGHT
 from tamp.motion import poses
 from tamp.motion.cache import PoseCache, cache_key
 from tamp.motion.ik import FrameGoal, IkSolver
-from tamp.motion.model import ArmModel, StationGeometry, vec
+from tamp.motion.model import ArmModel
+from tamp.motion.station_geometry import StationGeometry, vec
 from tamp.motion.types import Arm, MotionState
 from tamp.sim import station as st
 

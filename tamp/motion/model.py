@@ -19,10 +19,8 @@ arm and the pieces, SELF_MARGIN within the arm).
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Iterator, Mapping
+from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
-from dataclasses import dataclass
-from types import MappingProxyType
 from typing import Any
 
 import numpy as np
@@ -55,10 +53,10 @@ from pydrake.planning import (
 )
 
 from tamp.domain.shapes import PIECE_DIAMETER, PIECE_HEIGHT
+from tamp.motion.station_geometry import StationGeometry, vec
 from tamp.motion.types import Arm, HeldPiece, MotionState
 from tamp.sim import station as st
 from tamp.sim.models import MODELS_DIR, TABLE_TOP_Z, make_parser
-from tamp.sim.scenario import CameraParams, Scenario
 
 Array = npt.NDArray[np.float64]
 
@@ -77,83 +75,6 @@ TCP_IN_LINK7 = RigidTransform(p=np.array([0.0, 0.0, 0.06 + 0.115]))  # type: ign
 """The picker's TCP (gripper_tcp) in its link 7 frame: tool plate plus 0.115."""
 _PARK = RigidTransform(p=np.array([0.0, 0.0, -10.0]))  # type: ignore[arg-type]
 """Where an unused slot's frame rests (under the floor; it is also filtered)."""
-
-
-def vec(values: Iterable[float] | Array) -> Any:
-    """A float vector for pydrake (whose stubs mistype numpy vectors)."""
-    return np.asarray(list(values) if not isinstance(values, np.ndarray) else values, float)
-
-
-@dataclass(frozen=True)
-class SourceBody:
-    """A rigid body of the station to copy: its collision shapes in its own frame."""
-
-    key: str
-    """``<model instance>::<body>`` in the station."""
-    shapes: tuple[tuple[Shape, RigidTransform], ...]
-
-
-class StationGeometry:
-    """The station's collision geometry and forward kinematics, built once (about 0.3 s).
-
-    ``body_poses(state)`` gives the world pose of every station body for a motion state,
-    which is how the obstacle frames of the planning models follow the other arm.
-    """
-
-    def __init__(self) -> None:
-        scenario = Scenario(camera=CameraParams(enabled=False), visualise=False)
-        self.station = st.build_station(scenario)
-        plant = self.station.plant
-        self.plant = plant
-        self.context = plant.CreateDefaultContext()
-        diagram_context = self.station.diagram.CreateDefaultContext()
-        sg = self.station.scene_graph
-        query: Any = sg.get_query_output_port().Eval(sg.GetMyContextFromRoot(diagram_context))
-        inspector = query.inspector()
-        self.instances: Mapping[str, ModelInstanceIndex] = MappingProxyType(
-            {
-                st.PICKER: self.station.picker,
-                st.PICKER_GRIPPER: self.station.picker_gripper,
-                st.CATCHER: self.station.catcher,
-                st.CATCHER_SPHERE: self.station.catcher_sphere,
-                st.TABLE: self.station.table,
-            }
-        )
-        bodies: dict[str, SourceBody] = {}
-        for name, instance in self.instances.items():
-            for index in plant.GetBodyIndices(instance):
-                body = plant.get_body(index)
-                shapes = tuple(
-                    (inspector.GetShape(g), inspector.GetPoseInFrame(g))
-                    for g in plant.GetCollisionGeometriesForBody(body)
-                )
-                bodies[f"{name}::{body.name()}"] = SourceBody(f"{name}::{body.name()}", shapes)
-        self.bodies: Mapping[str, SourceBody] = MappingProxyType(bodies)
-        self._fingers = [
-            plant.GetJointByName(n, self.station.picker_gripper).position_start()
-            for n in ("gripper_left", "gripper_right")
-        ]
-
-    def body(self, key: str) -> RigidBody:
-        instance, name = key.split("::")
-        return self.plant.GetBodyByName(name, self.instances[instance])
-
-    def set_state(self, state: MotionState) -> None:
-        plant, ctx = self.plant, self.context
-        plant.SetPositions(ctx, self.station.picker, vec(state.picker))
-        plant.SetPositions(ctx, self.station.catcher, vec(state.catcher))
-        q = plant.GetPositions(ctx).copy()
-        for i in self._fingers:
-            q[i] = state.gripper_opening
-        plant.SetPositions(ctx, q)
-
-    def pose(self, key: str) -> RigidTransform:
-        """World pose of station body ``key`` at the last ``set_state``."""
-        return self.body(key).EvalPoseInWorld(self.context)
-
-    def relative(self, key: str, base: str) -> RigidTransform:
-        """Pose of body ``key`` in body ``base`` at the last ``set_state``."""
-        return self.pose(base).InvertAndCompose(self.pose(key))
 
 
 def held_pose_in_tcp(held: HeldPiece) -> RigidTransform:
@@ -496,16 +417,18 @@ class ArmModel:
         moves that bring the gripper close to the table, a piece or the sphere on purpose."""
         saved = []
         for a, b, pad in pairs:
-            old = self.checker.GetPaddingBetween(a, b)
-            saved.append((a, b, old))
-            self.checker.SetPaddingBetween(a, b, min(old, pad))
-        self.padding = self.checker.GetPaddingMatrix().copy()
+            i, j = int(a.index()), int(b.index())
+            old = float(self.padding[i, j])
+            if pad < old:
+                saved.append((a, b, i, j, old))
+                self.checker.SetPaddingBetween(a, b, pad)
+                self.padding[i, j] = self.padding[j, i] = pad
         try:
             yield
         finally:
-            for a, b, old in reversed(saved):
+            for a, b, i, j, old in reversed(saved):
                 self.checker.SetPaddingBetween(a, b, old)
-            self.padding = self.checker.GetPaddingMatrix().copy()
+                self.padding[i, j] = self.padding[j, i] = old
 
     def distance_constraint(self, bound: float) -> MinimumDistanceLowerBoundConstraint:
         """Every signed distance >= ``bound``, for IK and trajectory optimisation.
@@ -523,21 +446,24 @@ class ArmModel:
 
     # --- queries ----------------------------------------------------------------------------
 
-    def clearance(self, q: Array) -> float:
+    def clearance(self, q: Array, pads: Array | None = None) -> float:
         """Smallest signed distance less the pair's margin at ``q`` (INFLUENCE when nothing
         is that close): >= 0 means clear with the margins."""
-        return self.clearances(q)[0]
+        return self.clearances(q, pads)[0]
 
-    def clearances(self, q: Array) -> tuple[float, float]:
+    def clearances(self, q: Array, pads: Array | None = None) -> tuple[float, float]:
         """(padded, true): the smallest signed distance at ``q`` less the pair's margin,
-        and without it (each INFLUENCE when nothing is that close)."""
+        and without it (each INFLUENCE when nothing is that close). ``pads`` overrides the
+        margins (a padding matrix, e.g. one saved outside a ``relaxed`` block)."""
         rc = self.checker.CalcRobotClearance(vec(q), INFLUENCE)
         d = np.asarray(rc.distances(), float)
         if d.size == 0:
             return INFLUENCE, INFLUENCE
         robot = np.fromiter((int(i) for i in rc.robot_indices()), int, d.size)
         other = np.fromiter((int(i) for i in rc.other_indices()), int, d.size)
-        return float(d.min()), float((d + self.padding[robot, other]).min())
+        true = d + self.padding[robot, other]
+        padded = d if pads is None else true - pads[robot, other]
+        return float(padded.min()), float(true.min())
 
     def closest_pair(self, q: Array) -> tuple[str, str, float]:
         """The bodies of the smallest padded distance at ``q`` (for error messages)."""

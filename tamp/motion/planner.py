@@ -28,8 +28,9 @@ from tamp.motion.cache import DEFAULT_CACHE_DIR
 from tamp.motion.goals import GoalResolver, Relax, bound_for
 from tamp.motion.ik import IkSolver
 from tamp.motion.library import PoseLibrary
-from tamp.motion.model import INFLUENCE, ArmModel, StationGeometry, vec
+from tamp.motion.model import INFLUENCE, PIECE_SLOTS, ArmModel
 from tamp.motion.retime import RetimeError, retime
+from tamp.motion.station_geometry import StationGeometry, vec
 from tamp.motion.trajectory import PathSearch, stationary
 from tamp.motion.types import (
     Arm,
@@ -118,6 +119,11 @@ class MotionPlanner:
         budget = self.config.budget_s if budget_s is None else budget_s
         deadline = begin + budget
         model = self.models[arm]
+        if len(state.pieces) > PIECE_SLOTS:
+            raise MotionError(
+                MotionFailure.INVALID,
+                f"{len(state.pieces)} pieces on the table; the planner models {PIECE_SLOTS}",
+            )
         model.set_state(state)
         q0 = np.array(state.arm(arm), float)
         if not model.within_limits(q0, -1e-6):

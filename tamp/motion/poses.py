@@ -35,7 +35,8 @@ from shapely.geometry import MultiPoint
 
 from tamp.domain.shapes import PIECE_HEIGHT, get_shape
 from tamp.motion.ik import FrameGoal, IkSolver
-from tamp.motion.model import JOINT_MARGIN, ArmModel, StationGeometry, vec
+from tamp.motion.model import JOINT_MARGIN, ArmModel, held_pose_in_tcp
+from tamp.motion.station_geometry import StationGeometry, vec
 from tamp.motion.types import Arm, HeldPiece, MotionState, TablePiece
 from tamp.sim import station as st
 from tamp.sim.models import TABLE_TOP_Z, cavity_poses
@@ -137,7 +138,7 @@ def grasp_yaws(piece: TablePiece, squeeze: float | None = None) -> tuple[list[fl
     gripper's half turn), then fallbacks at other rolls. ``squeeze``: the shape's
     ``squeeze_angle`` when already known."""
     period = symmetry_period(piece.shape)
-    if squeeze is None:
+    if squeeze is None or piece.shape is None:
         squeeze = squeeze_angle(piece.shape) if piece.shape is not None else 0.0
     alpha = squeeze + math.pi / 2
     n = round(2 * math.pi / period)
@@ -160,8 +161,6 @@ def tcp_over_piece(piece: TablePiece, held_yaw: float, height: float) -> RigidTr
 
 def held_pose(held: HeldPiece) -> RigidTransform:
     """X_TP of a held piece."""
-    from tamp.motion.model import held_pose_in_tcp
-
     return held_pose_in_tcp(held)
 
 

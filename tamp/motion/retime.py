@@ -19,7 +19,8 @@ import numpy.typing as npt
 from pydrake.multibody.optimization import CalcGridPointsOptions, Toppra
 from pydrake.trajectories import PathParameterizedTrajectory, Trajectory
 
-from tamp.motion.model import ArmModel, vec
+from tamp.motion.model import ArmModel
+from tamp.motion.station_geometry import vec
 
 Array = npt.NDArray[np.float64]
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -19,12 +20,25 @@ import numpy as np
 
 from tamp.domain.shapes import SHAPE_IDS
 from tamp.errors import TampError
-from tamp.motion.model import held_pose_in_tcp, vec
+from tamp.motion.model import held_pose_in_tcp
+from tamp.motion.station_geometry import vec
 from tamp.motion.types import Arm, HeldPiece, Motion, MotionState, PoseKind
 from tamp.sim import station as st
 from tamp.sim.scenario import CameraParams, MeshcatConfig, PiecePose, Scenario
 
 FPS = 30.0
+
+
+@dataclass(frozen=True)
+class Shown:
+    url: str
+    html: Path | None
+    duration: float
+    """Seconds of animation."""
+    meshcat: Any
+    """The Meshcat serving it (the server stops when this is released)."""
+
+
 PARKING = (1.45, -0.35)
 """Where the held piece starts in the scene before the first frame puts it in the hand."""
 
@@ -36,14 +50,16 @@ def show_motion(
     host: str = "localhost",
     port: int | None = None,
     html: Path | None = None,
-    serve_s: float = 0.0,
+    serve_s: float | None = 0.0,
     meshcat: Any = None,
-) -> str:
-    """Animate ``motions`` (in order, each from where the previous ended) from ``state``;
-    returns Meshcat's URL. With no motions it shows the state's pose. ``scenario`` gives the
-    time step and Meshcat settings only (the pieces are the state's). ``serve_s`` keeps the
-    server up that long after publishing (a loaded page keeps the animation);
-    ``meshcat`` reuses a running Meshcat instead of starting one on ``host``:``port``."""
+) -> Shown:
+    """Animate ``motions`` (in order, each from where the previous ended) from ``state``.
+
+    With no motions it shows the state's pose. ``scenario`` gives the time step only (the
+    pieces are the state's). ``serve_s`` waits that long after publishing, None until
+    Ctrl-C (KeyboardInterrupt ends the wait, not the program); the server lives as long as
+    the returned ``Shown.meshcat``. ``meshcat`` reuses a running Meshcat instead of starting
+    one on ``host``:``port`` (None: the first free port from 7000)."""
     from pydrake.geometry import Meshcat, MeshcatParams
 
     base = scenario or Scenario()
@@ -102,6 +118,13 @@ def show_motion(
     if html is not None:
         html.parent.mkdir(parents=True, exist_ok=True)
         html.write_text(meshcat.StaticHtml())
-    if serve_s > 0:
+    url = str(meshcat.web_url())
+    if serve_s is None:
+        try:
+            while True:
+                time.sleep(1.0)
+        except KeyboardInterrupt:
+            pass
+    elif serve_s > 0:
         time.sleep(serve_s)
-    return str(meshcat.web_url())
+    return Shown(url, html, t0, meshcat)

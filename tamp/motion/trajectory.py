@@ -31,7 +31,8 @@ from pydrake.solvers import SnoptSolver, SolverOptions
 from pydrake.trajectories import BsplineTrajectory, PiecewisePolynomial, Trajectory
 
 from tamp.motion.collision import PathCheck, check_path
-from tamp.motion.model import ENV_MARGIN, ArmModel, vec
+from tamp.motion.model import ENV_MARGIN, ArmModel
+from tamp.motion.station_geometry import vec
 from tamp.motion.types import Method
 
 Array = npt.NDArray[np.float64]

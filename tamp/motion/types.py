@@ -218,8 +218,6 @@ class Method(StrEnum):
     """The straight joint-space path (the optimum of the unconstrained problem) was clear."""
     KTO = "kto"
     """KinematicTrajectoryOptimization with collision constraints."""
-    KTO_RESTART = "kto_restart"
-    """The same from a detour seed, after the straight-line warm start failed."""
     SAMPLED = "sampled"
     """A sampled (RRT-Connect) path, smoothed by KinematicTrajectoryOptimization."""
 
