@@ -523,17 +523,22 @@ def markdown(result: dict[str, Any], args: argparse.Namespace) -> str:
         "",
         "## Time per frame",
         "",
-        f"A stream: one new frame into a full 5-frame window, per stage, over the "
-        f"{args.layouts} layouts (median / p95, ms). This machine: {tim['cores']} cores "
-        f"shared with other jobs (load average {load} at the end of the run), so the "
-        "figures are upper bounds.",
+        "A stream: one new frame into a full 5-frame window, per stage, over the "
+        f"{args.layouts} layouts (median / p95, ms): the wall-clock time, and the CPU time "
+        f"the process spent (all its threads). This machine: {tim['cores']} cores shared "
+        f"with other jobs (load average {load} at the end of the run), so the wall-clock "
+        "figures are upper bounds; the CPU figures are the cost of the work itself.",
         "",
-        "| stage | stream median | stream p95 | whole window (5 frames) median |",
-        "|---|---|---|---|",
+        "| stage | wall median | wall p95 | CPU median | CPU p95 | whole 5-frame window, "
+        "wall median |",
+        "|---|---|---|---|---|---|",
     ]
     for stage in (*STAGES, "total"):
-        st, wi = tim["stream"][stage], tim["window"][stage]
-        lines.append(f"| {stage} | {st['median']:.1f} | {st['p95']:.1f} | {wi['median']:.1f} |")
+        st, cpu, wi = tim["stream"][stage], tim["stream_cpu"][stage], tim["window"][stage]
+        lines.append(
+            f"| {stage} | {st['median']:.1f} | {st['p95']:.1f} | {cpu['median']:.1f} | "
+            f"{cpu['p95']:.1f} | {wi['median']:.1f} |"
+        )
     return "\n".join(lines) + "\n"
 
 
@@ -545,8 +550,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--repeat-scenes", type=int, default=6)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--out", type=Path, default=ROOT / "bench" / "results")
+    p.add_argument(
+        "--report-only",
+        action="store_true",
+        help="rewrite perception.md from the perception.json of an earlier run (same options)",
+    )
     args = p.parse_args(argv)
     args.out.mkdir(parents=True, exist_ok=True)
+    if args.report_only:
+        result = json.loads((args.out / "perception.json").read_text())
+        (args.out / "perception.md").write_text(markdown(result, args))
+        print(f"wrote {args.out / 'perception.md'}")
+        return 0
     with tempfile.TemporaryDirectory() as cache:
         os.environ.update(offline_environment(Path(cache)))
         result = run(args)
