@@ -31,6 +31,7 @@ from tamp.bench.episodes import (
     write_plots,
 )
 from tamp.domain.params import FeedbackGuess, Params
+from tamp.executive.loop import ForcedFailures
 from tamp.worlds.abstract import FaultConfig
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -56,6 +57,7 @@ class Setting:
     params: Params = field(default_factory=Params)
     faults: FaultConfig = FAULTS
     guesses: tuple[FeedbackGuess, ...] = ("ml",)
+    forced: ForcedFailures = "thesis"
 
 
 def settings(lama: str, optimal: str | None) -> list[Setting]:
@@ -70,6 +72,17 @@ def settings(lama: str, optimal: str | None) -> list[Setting]:
         Setting("2. one piece per colour", 4, small, one_per_colour=True),
         Setting("3. three blue pieces", 3, small, colours=("blue",), guesses=both),
         Setting("3. three red pieces", 3, small, colours=("red",), guesses=both),
+        # Without the thesis's forced failures a cost-blind planner never asks:
+        Setting(
+            "3. three blue pieces, forced failures rise",
+            3,
+            (lama,),
+            colours=("blue",),
+            forced="rise",
+        ),
+        Setting(
+            "3. three red pieces, forced failures rise", 3, (lama,), colours=("red",), forced="rise"
+        ),
         Setting("4. blue and red, six pieces", 6, small, colours=("blue", "red"), guesses=both),
         Setting("4. all ten pieces", 10, (lama,), guesses=both),
     ]
@@ -89,6 +102,7 @@ def specs_of(s: Setting, episodes: int, timeout_s: float) -> list[EpisodeSpec]:
             one_per_colour=s.one_per_colour,
             timeout_s=timeout_s,
             experiment=s.experiment,
+            forced_failures=s.forced,
         )
         for planner in s.planners
         for guess in s.guesses
@@ -102,7 +116,9 @@ THESIS = {
     "ask; a precarious grasp shows a low similarity, so even a lone piece is confirmed.",
     "2.": "Thesis: much like several single-piece runs; colour alone identifies each blob.",
     "3.": "Thesis (planned, not run): matrix scaling and the entropy should control the "
-    "tendency to ask for feedback.",
+    "tendency to ask for feedback. Eq. 4.22: ask exactly when eta(d) >= (1 + zeta)/2 (or "
+    "b_min forces it); with the thesis's forced failures (4.3.4) every planner does, "
+    "column *as eq. 4.22* (decisions that agree on the live belief / all decisions).",
     "4.": "Thesis (planned, not run): all the elements at once.",
 }
 
@@ -112,7 +128,8 @@ def findings(stats: Sequence[GroupStats]) -> list[str]:
     return [
         f"- {g.experiment}, {g.planner}, guess {g.feedback_guess}: "
         f"{g.mean_table_observations:.1f} table observations, "
-        f"{g.mean_questions:.2f} questions, {g.mean_replans:.2f} replans, "
+        f"{g.mean_questions:.2f} questions ({g.decisions_as_predicted}/{g.decisions} "
+        f"decisions as eq. 4.22), {g.mean_replans:.2f} replans, "
         f"success {100 * g.success_rate:.0f}%"
         for g in stats
     ]

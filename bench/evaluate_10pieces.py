@@ -1,0 +1,108 @@
+"""The ten-piece Monte Carlo evaluation of both planners, with pose errors, as one script.
+
+    .venv/bin/python bench/evaluate_10pieces.py [--episodes 30] [--jobs 2]
+
+Writes bench/results/evaluate-10pieces.md and evaluate-10pieces.jsonl (one summary per
+episode, which tests/bench/test_committed_results.py reruns in part). Every episode:
+ten pieces, default parameters, perception noise 0.05, a user wrong with rate 0.05, the
+pose-error model on (an insertion of the right shape misses with a chance that grows
+with the position and rotation error left in the belief), the thesis's forced failures.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from collections.abc import Sequence
+from dataclasses import asdict
+from pathlib import Path
+
+from tamp import belief as bq
+from tamp.bench.episodes import (
+    EpisodeRecord,
+    EpisodeSpec,
+    default_encoding,
+    evaluate,
+    stats_table,
+    summarise,
+)
+from tamp.domain.params import Params
+from tamp.worlds.abstract import FaultConfig
+
+ROOT = Path(__file__).resolve().parents[1]
+PLANNERS = ("fast-downward", "tamp-htn")
+FAULTS = FaultConfig(wrong_answer_rate=0.05, pose_failures=True)
+
+
+def specs(episodes: int, timeout_s: float) -> list[EpisodeSpec]:
+    return [
+        EpisodeSpec(
+            pieces=10,
+            seed=seed,
+            planner=planner,
+            encoding=default_encoding(planner),
+            faults=FAULTS,
+            timeout_s=timeout_s,
+            experiment="ten pieces",
+        )
+        for planner in PLANNERS
+        for seed in range(episodes)
+    ]
+
+
+def render(records: Sequence[EpisodeRecord], wall: float, episodes: int) -> str:
+    p = Params()
+    k, m = bq.k_min(p), bq.m_min(p)
+    predicted = 1 - (1 - bq.eps_rot(m, p)) * (1 - bq.eps_xyz(k, p))
+    stats = summarise(records)
+    lines = [
+        "# Ten pieces in the abstract world: both planners, pose errors, forced failures",
+        "",
+        f"`bench/evaluate_10pieces.py --episodes {episodes}`: {len(records)} episodes, "
+        f"{wall:.0f} s wall time, seeds 0..{episodes - 1} (the same instances, tables and "
+        f"users for both planners). Faults: {FAULTS.label}; forced failures: thesis. "
+        "Measured on a 2-core machine shared with other sessions, so times are pessimistic.",
+        "",
+        stats_table(stats),
+        "",
+        "- Questions: with the thesis's forced failures both planners ask where eq. 4.22 "
+        "says, on the live belief (column *as eq. 4.22*: decisions that agree / all "
+        "decisions); fast-downward (lama-first, cost-blind in effect) gets there through "
+        "forced failures, tamp-htn (optimal) plans it.",
+        f"- Pose misses: the belief promises at most 1 - (1 - eps_rot(m_min))(1 - "
+        f"eps_xyz(k_min)) = {predicted:.4f} per insertion at the least levels (eps_max = "
+        f"{p.eps_max}); the column gives misses / insertion attempts and, in brackets, the "
+        "number the belief at each attempt predicts. Each miss was replanned (reason "
+        "pose-miss): the shape kept, the piece shown again.",
+        "",
+    ]
+    failed = [r for r in records if not r.summary.success]
+    lines += ["## Failures", ""]
+    lines += [f"- {r.spec.planner}, seed {r.spec.seed}: {r.summary.failure}" for r in failed]
+    if not failed:
+        lines.append("No episode failed.")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0] if __doc__ else None)
+    ap.add_argument("--episodes", type=int, default=30, help="episodes per planner (default 30)")
+    ap.add_argument("--jobs", type=int, default=2, help="parallel local workers (default 2)")
+    ap.add_argument("--timeout", type=float, default=60.0, help="seconds per planning call")
+    ap.add_argument("--out", type=Path, default=ROOT / "bench" / "results", help="results dir")
+    args = ap.parse_args(argv)
+    start = time.perf_counter()
+    records = evaluate(specs(args.episodes, args.timeout), args.jobs)
+    wall = time.perf_counter() - start
+    args.out.mkdir(parents=True, exist_ok=True)
+    rows = [{"spec": asdict(r.spec), "summary": asdict(r.summary)} for r in records]
+    (args.out / "evaluate-10pieces.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
+    report = args.out / "evaluate-10pieces.md"
+    report.write_text(render(records, wall, args.episodes))
+    print(f"wrote {report} ({len(records)} episodes, {wall:.0f} s)")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

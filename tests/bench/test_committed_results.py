@@ -1,0 +1,122 @@
+"""Each committed result under bench/results/ still matches a rerun of one small part of it.
+
+Times are never compared (they depend on the machine); everything the code decides is:
+statuses, costs, counts. A failure here means the result is stale: rerun its script.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import re
+import statistics
+from pathlib import Path
+from types import ModuleType
+
+import pytest
+
+from tamp.bench.episodes import evaluate, run_spec, stats_table, summarise
+from tamp.domain.examples import example
+from tamp.domain.generate import generate
+from tamp.planners.runner import solve
+
+ROOT = Path(__file__).resolve().parents[2]
+RESULTS = ROOT / "bench" / "results"
+TIMES = ("planning s", "wall s")
+
+
+def _script(name: str) -> ModuleType:
+    spec = importlib.util.spec_from_file_location(name, ROOT / "bench" / f"{name}.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def _cells(table_line: str) -> list[str]:
+    return [c.strip() for c in table_line.strip().strip("|").split("|")]
+
+
+def _row(text: str, *keys: str) -> dict[str, str]:
+    """The row of the first Markdown table in ``text`` whose first cells are ``keys``."""
+    lines = text.splitlines()
+    for i, line in enumerate(lines):
+        if line.startswith("|") and i + 1 < len(lines) and lines[i + 1].startswith("|---"):
+            head = _cells(line)
+            for row in lines[i + 2 :]:
+                if not row.startswith("|"):
+                    break
+                cells = _cells(row)
+                if tuple(cells[: len(keys)]) == keys:
+                    return dict(zip(head, cells, strict=True))
+    raise AssertionError(f"no row {keys} in the committed table")
+
+
+def _untimed(row: dict[str, str]) -> dict[str, str]:
+    return {k: v for k, v in row.items() if k not in TIMES}
+
+
+def test_chapter6_row_reruns() -> None:
+    text = (RESULTS / "chapter6.md").read_text()
+    episodes = int(re.search(r"--episodes (\d+)", text).group(1))  # type: ignore[union-attr]
+    chapter6 = _script("chapter6")
+    (setting,) = [
+        s for s in chapter6.settings("fast-downward", "tamp-htn")
+        if s.experiment == "1. one piece, b_min = 1"
+    ]  # fmt: skip
+    specs = [s for s in chapter6.specs_of(setting, episodes, 60.0) if s.planner == "tamp-htn"]
+    table = stats_table(summarise(evaluate(specs, progress=False)), with_experiment=True)
+    fresh = _row(table, setting.experiment, "tamp-htn (htn)")
+    committed = _row(text, setting.experiment, "tamp-htn (htn)")
+    assert _untimed(fresh) == _untimed(committed)
+
+
+def test_ten_piece_evaluation_reruns_its_first_episode_per_planner() -> None:
+    rows = [json.loads(x) for x in (RESULTS / "evaluate-10pieces.jsonl").read_text().splitlines()]
+    script = _script("evaluate_10pieces")
+    # The Markdown table is the aggregate of the committed episodes.
+    committed = (RESULTS / "evaluate-10pieces.md").read_text()
+    for planner in script.PLANNERS:
+        mine = [r["summary"] for r in rows if r["spec"]["planner"] == planner]
+        row = _row(committed, next(r["spec"]["planner"] for r in rows if r["spec"]["planner"]
+                                   == planner) + f" ({mine[0]['encoding']})")  # fmt: skip
+        assert row["episodes"] == str(len(mine))
+        costs = [s["executed_cost"] for s in mine if s["success"]]
+        assert row["mean cost (sd)"].startswith(f"{statistics.fmean(costs):.2f} (")
+        assert row["questions"] == f"{statistics.fmean(s['questions'] for s in mine):.2f}"
+    # One episode of each planner, rerun.
+    for planner in script.PLANNERS:
+        spec = next(s for s in script.specs(1, 60.0) if s.planner == planner)
+        committed_summary = next(
+            r["summary"] for r in rows if r["spec"]["planner"] == planner and r["spec"]["seed"] == 0
+        )
+        fresh = run_spec(spec).summary
+        for key in ("success", "questions", "table_observations", "shows", "replans",
+                    "insert_failures", "pose_failures", "forced_failures", "decisions",
+                    "decisions_as_predicted"):  # fmt: skip
+            assert getattr(fresh, key) == committed_summary[key], key
+        assert fresh.executed_cost == pytest.approx(committed_summary["executed_cost"], abs=1e-6)
+
+
+def test_planners_table_cell_reruns() -> None:
+    row = _row((RESULTS / "planners.md").read_text(), "fast-downward-opt", "classical")
+    r = solve(example("p01"), "fast-downward-opt", timeout=60)
+    assert row["p01"].startswith(f"{r.status.value} {r.cost:.3f} (")
+
+
+def test_htn_engine_row_reruns() -> None:
+    text = (RESULTS / "htn-engine.md").read_text()
+    row = _row(text, "1", "tamp-htn")
+    seeds = int(re.search(r"(\d+) seeds per size", text).group(1))  # type: ignore[union-attr]
+    # bench/htn_engine.py: size n, seed s -> generate(n, 100 + s)
+    results = [solve(generate(1, 100 + s), "tamp-htn", "htn", timeout=20) for s in range(seeds)]
+    solved = [r for r in results if r.status.has_plan]
+    assert row["solved"] == f"{len(solved)}/{len(results)}"
+    assert row["cost"] == f"{statistics.median(r.cost for r in solved):.2f}"  # type: ignore[misc]
+
+
+def test_aries_suite_row_reruns() -> None:
+    row = _row((RESULTS / "aries-opt.md").read_text(), "gen-n1-s1000")
+    inst = generate(1, 1000)
+    r = solve(inst, "fast-downward-opt", timeout=60)
+    assert row["fd-opt cost"] == f"{r.cost:.4f}"
