@@ -5,6 +5,13 @@ is a ``TampError``; the CLI prints its message on one line and exits with code 2
 """
 
 
+def one_line(text: str) -> str:
+    """``text`` with its control characters escaped, so an error stays one line."""
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+
+
 class TampError(Exception):
     """Root of every error tamp raises on purpose."""
 
@@ -15,8 +22,8 @@ class InstanceError(TampError):
     def __init__(self, field: str, message: str, source: str | None = None) -> None:
         self.field = field
         self.source = source
-        where = f"{source}: " if source else ""
-        super().__init__(f"{where}field '{field}': {message}")
+        where = f"{one_line(source)}: " if source else ""
+        super().__init__(f"{where}field '{one_line(field)}': {one_line(message)}")
 
 
 class EncodingError(TampError):

@@ -280,6 +280,16 @@ def check_replaceable(target: Path, allowed: frozenset[str] | None) -> None:
     check_writable(target, directory=True)
 
 
+def check_output_dir(path: str | Path, force: bool = False, flag: str = "--force") -> None:
+    """An output folder for a new result: absent or empty (or ``force``), and writable."""
+    target = Path(path)
+    if target.is_dir() and any(target.iterdir()) and not force:
+        raise OutputError(
+            str(target), f"is not empty: pass {flag} to write into it, or choose another folder"
+        )
+    check_writable(target, directory=True)
+
+
 def check_writable(path: str | Path, directory: bool = False) -> None:
     """Prove that ``path`` (a file, or with ``directory`` a folder) can be written, now.
 

@@ -28,6 +28,7 @@ from tamp.domain.instance import COLOURS, Instance
 from tamp.domain.params import FeedbackGuess, Params
 from tamp.executive.events import Episode, EpisodeSummary
 from tamp.executive.loop import ExecutiveConfig, ForcedFailures, run_episode
+from tamp.io import write_atomic
 from tamp.planners.registry import get_planner
 from tamp.worlds.abstract import AbstractWorld, FaultConfig
 
@@ -367,7 +368,7 @@ def write_report(
     out = Path(outdir)
     out.mkdir(parents=True, exist_ok=True)
     jsonl = out / "episodes.jsonl"
-    jsonl.write_text("".join(json.dumps(r.to_json()) + "\n" for r in records))
+    write_atomic(jsonl, "".join(json.dumps(r.to_json()) + "\n" for r in records))
     plots = write_plots(records, out)
     failed = [r for r in records if r.log is not None]
     if failed:  # each failed episode's full log, to reproduce and debug it
@@ -377,9 +378,9 @@ def write_report(
             setting = f"{s.experiment} {s.faults.label} {s.feedback_guess}".lower()
             slug = re.sub(r"[^a-z0-9.]+", "-", setting).strip("-")
             name = f"{r.summary.instance}-{s.planner}-{slug}"
-            (out / "failed" / f"{name}.json").write_text(json.dumps(r.log, indent=1) + "\n")
+            write_atomic(out / "failed" / f"{name}.json", json.dumps(r.log, indent=1) + "\n")
     report = out / "report.md"
-    report.write_text(render_report(records, title, wall_time_s, command, plots))
+    write_atomic(report, render_report(records, title, wall_time_s, command, plots))
     return [report, jsonl, *plots]
 
 

@@ -26,6 +26,7 @@ from tamp.bench.executors import Done, map_unordered
 from tamp.bench.suite import DOMAIN, Point, Suite, SuiteError
 from tamp.domain.instance import dumps, loads
 from tamp.errors import TampError
+from tamp.io import InputError, OutputError, check_writable, load_json, write_atomic
 from tamp.planners.isolation import Isolation, Task, execute, result_from_json
 from tamp.planners.registry import Encoding, get_planner
 from tamp.planners.results import PlanResult, Status
@@ -91,6 +92,7 @@ class Settings:
     scheduler: str | None = None
     isolation: Isolation = "auto"
     progress: bool = True
+    force: bool = False  # start over in a non-empty OUTDIR (its runs are discarded)
 
     def manifest(self) -> dict[str, Any]:
         return {
@@ -280,22 +282,32 @@ def prepare_outdir(settings: Settings) -> dict[str, Any]:
     out = settings.outdir
     where = str(out)
     try:
+        check_writable(out, directory=True)
         out.mkdir(parents=True, exist_ok=True)
-        probe = out / ".write-test"
-        probe.write_text("ok")
-        probe.unlink()
-    except OSError as e:
+    except (OutputError, OSError) as e:
         raise SuiteError(where, "--output", f"output directory is not writable: {e}") from None
     runs = out / RUNS_FILE
     manifest = out / MANIFEST_FILE
-    has_runs = runs.exists() and runs.stat().st_size > 0
-    if has_runs and not settings.resume:
+    if not settings.resume and any(out.iterdir()):
+        if not settings.force:
+            raise SuiteError(
+                where,
+                "--output",
+                "is not empty: pass --resume to go on with the experiment there, --force to "
+                "start over in it, or choose another -o",
+            )
+        runs.unlink(missing_ok=True)
+    if (
+        settings.resume
+        and not manifest.exists()
+        and any(p.name != RUNS_FILE for p in out.iterdir())
+    ):
         raise SuiteError(
-            where, "--output", f"{runs} holds results already: pass --resume or choose another -o"
+            where, "--resume", f"cannot resume: {out} holds files but no {MANIFEST_FILE}"
         )
     fresh = settings.manifest()
     if settings.resume and manifest.exists():
-        old = json.loads(manifest.read_text())
+        old = _read_manifest(manifest)
         fresh["wall_time_s"] = old.get("wall_time_s", 0.0)
         for key, flag in (("timeout", "--timeout"), ("memory_mb", "--memory")):
             if old.get(key) != settings.manifest()[key]:
@@ -309,8 +321,19 @@ def prepare_outdir(settings: Settings) -> dict[str, Any]:
     return fresh
 
 
+def _read_manifest(path: Path) -> dict[str, Any]:
+    """The manifest of an experiment to resume; a torn or foreign one is a clean error."""
+    try:
+        old = load_json(path)
+    except InputError as e:
+        raise SuiteError(str(path), "--resume", f"cannot resume: {e}") from None
+    if not isinstance(old, dict) or "suite" not in old or "planners" not in old:
+        raise SuiteError(str(path), "--resume", "cannot resume: not a tamp compare experiment")
+    return old
+
+
 def _write_manifest(out: Path, manifest: Mapping[str, Any]) -> None:
-    (out / MANIFEST_FILE).write_text(json.dumps(manifest, indent=2) + "\n")
+    write_atomic(out / MANIFEST_FILE, json.dumps(manifest, indent=2) + "\n")
 
 
 def run_experiment(settings: Settings, plan: Plan | None = None) -> Outcome:

@@ -11,6 +11,7 @@ from __future__ import annotations
 import csv
 import datetime as dt
 import html
+import io
 import json
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -32,6 +33,7 @@ from tamp.bench.analysis import (
     time_score,
 )
 from tamp.bench.plots import draw_all
+from tamp.io import write_atomic
 from tamp.planners.registry import PLANNERS
 from tamp.planners.results import Status
 
@@ -362,11 +364,11 @@ def scored_rows(records: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
 
 
 def write_csv(records: Sequence[Mapping[str, Any]], path: Path) -> Path:
-    with path.open("w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=CSV_FIELDS)
-        w.writeheader()
-        w.writerows(scored_rows(records))
-    return path
+    buf = io.StringIO(newline="")
+    w = csv.DictWriter(buf, fieldnames=CSV_FIELDS)
+    w.writeheader()
+    w.writerows(scored_rows(records))
+    return write_atomic(path, buf.getvalue())
 
 
 def lab_properties(records: Sequence[Mapping[str, Any]]) -> dict[str, dict[str, Any]]:
@@ -420,12 +422,12 @@ def write_all(
     runs = runs_of(records)
     plots = [p.name for p in draw_all(runs, outdir, pair)] if runs else []
     rep = build(records, manifest, skipped, plots, wall_time_s)
-    (outdir / "report.md").write_text(to_markdown(rep))
-    (outdir / "report.html").write_text(to_html(rep))
+    write_atomic(outdir / "report.md", to_markdown(rep))
+    write_atomic(outdir / "report.html", to_html(rep))
     write_csv(records, outdir / "results.csv")
     props = json.dumps(lab_properties(records), indent=2, sort_keys=True) + "\n"
-    (outdir / "properties").write_text(props)
-    (outdir / "properties.json").write_text(props)
+    write_atomic(outdir / "properties", props)
+    write_atomic(outdir / "properties.json", props)
     return rep
 
 

@@ -41,7 +41,7 @@ from tamp.domain.generate import generate
 from tamp.domain.instance import COLOURS, Instance
 from tamp.domain.params import DEFAULT_NOISE, FeedbackGuess, Params
 from tamp.domain.shapes import SHAPES, shapes_of_colour
-from tamp.errors import TampError
+from tamp.errors import TampError, one_line
 from tamp.io import InputError, check_nesting, read_text
 from tamp.planners.registry import ENCODINGS, PLANNERS, Encoding
 
@@ -82,7 +82,7 @@ class SuiteError(TampError):
     def __init__(self, source: str, key: str, message: str) -> None:
         self.source = source
         self.key = key
-        super().__init__(f"{source}: key '{key}': {message}")
+        super().__init__(f"{one_line(source)}: key '{one_line(key)}': {one_line(message)}")
 
 
 @dataclass(frozen=True)

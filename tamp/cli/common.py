@@ -15,9 +15,9 @@ import argparse
 import math
 import sys
 from collections.abc import Callable
-from typing import Any
+from typing import Any, NoReturn
 
-from tamp.errors import TampError
+from tamp.errors import TampError, one_line
 
 EXIT_OK = 0
 EXIT_FAILED = 1
@@ -29,6 +29,18 @@ Command = Callable[[argparse.Namespace], int]
 SubParsers = Any  # argparse._SubParsersAction, private in typeshed
 
 
+class UsageError(TampError):
+    """A bad command line: argparse's message, as one line."""
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse, with a bad command line one error line (not usage and error) and exit 2
+    returned by ``main`` like every other bad input."""
+
+    def error(self, message: str) -> NoReturn:
+        raise UsageError(f"{self.prog}: error: {one_line(message)} (see '{self.prog} --help')")
+
+
 def run_guarded(name: str, command: Command, args: argparse.Namespace) -> int:
     """Run one command: a ``TampError`` is one line on stderr and exit 2, Ctrl-C exit 130,
     SIGTERM exit 143; on every way out, no process the command started survives it."""
@@ -38,7 +50,7 @@ def run_guarded(name: str, command: Command, args: argparse.Namespace) -> int:
         with sigterm_raises():
             return int(command(args))
     except TampError as e:
-        print(f"tamp {name}: error: {e}", file=sys.stderr)
+        print(f"tamp {name}: error: {one_line(str(e))}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except Terminated:
         print(f"tamp {name}: terminated", file=sys.stderr)

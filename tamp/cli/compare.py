@@ -9,7 +9,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from tamp.cli.common import EXIT_FAILED, EXIT_OK, SubParsers, int_in, megabytes, seconds
+from tamp.cli.common import EXIT_FAILED, EXIT_OK, SubParsers
 
 if TYPE_CHECKING:
     from tamp.bench.experiment import Settings
@@ -52,21 +52,21 @@ def configure_parser(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--timeout",
-        type=seconds,
+        type=float,  # checked against the suite (check_timeout): finite, bounded
         default=None,
         metavar="S",
         help="wall-time limit per run in seconds (default: the suite's, else 60)",
     )
     p.add_argument(
         "--memory",
-        type=megabytes,
+        type=int,
         default=None,
         metavar="MB",
         help="address-space limit per run in MB (default: the suite's, else none)",
     )
     p.add_argument(
         "--jobs",
-        type=int_in(0, 1024),
+        type=int,
         default=None,
         metavar="N",
         help="runs at once: the local pool size (default 1); with --scheduler the most runs "
@@ -78,11 +78,15 @@ def configure_parser(p: argparse.ArgumentParser) -> None:
         type=Path,
         required=True,
         metavar="OUTDIR",
-        help="output directory (created; must not hold runs unless --resume)",
+        help="output directory (created; must be empty unless --resume or --force)",
     )
     p.add_argument(
         "--resume", action="store_true", help="keep OUTDIR/runs.jsonl and run only what it lacks"
     )
+    p.add_argument(
+        "--force", action="store_true",
+        help="start over in a non-empty OUTDIR (its runs.jsonl is discarded)",
+    )  # fmt: skip
     p.add_argument(
         "--scheduler",
         default=None,
@@ -145,8 +149,8 @@ def settings_from_args(args: argparse.Namespace) -> tuple[Settings, tuple[str, s
         )
     least = 0 if args.scheduler else 1
     jobs = args.jobs if args.jobs is not None else least
-    if jobs < least:
-        raise SuiteError(src, "--jobs", f"must be at least {least}, got {jobs}")
+    if not least <= jobs <= 1024:
+        raise SuiteError(src, "--jobs", f"must be in {least}..1024, got {jobs}")
     from tamp.planners.registry import get_planner
 
     algos = [
@@ -165,6 +169,7 @@ def settings_from_args(args: argparse.Namespace) -> tuple[Settings, tuple[str, s
         scheduler=args.scheduler,
         isolation=args.isolation,
         progress=not args.no_progress,
+        force=args.force,
     )
     return settings, pair
 

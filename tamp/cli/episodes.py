@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import itertools
+import json
 import shlex
 import sys
 import time
@@ -26,6 +27,7 @@ from tamp.cli.common import (
     words,
 )
 from tamp.errors import TampError
+from tamp.io import check_output_dir, check_writable, write_atomic
 
 
 def _add_common(p: argparse.ArgumentParser, many: bool) -> None:
@@ -134,6 +136,8 @@ def run_run(args: argparse.Namespace) -> int:
 
     if (args.instance is None) == (args.pieces is None):
         raise TampError("give exactly one of --pieces N and --instance FILE")
+    if args.log is not None:
+        check_writable(args.log)  # before the episode, not after it
     if args.instance is not None:
         inst = load(args.instance)
     else:
@@ -162,7 +166,7 @@ def run_run(args: argparse.Namespace) -> int:
         print()
     print(format_summary(episode.summary))
     if args.log is not None:
-        episode.write(args.log)
+        write_atomic(args.log, json.dumps(episode.to_json(), indent=1) + "\n")
         print(f"wrote {args.log}")
     return EXIT_OK if episode.summary.success else EXIT_FAILED
 
@@ -196,7 +200,11 @@ def add_evaluate_parser(subparsers: SubParsers) -> argparse.ArgumentParser:
     _add_common(e, many=True)
     add_executors(e)
     e.add_argument("--title", default=None, help="report title (default: derived)")
-    e.add_argument("-o", "--output", type=Path, required=True, help="output directory")
+    e.add_argument(
+        "-o", "--output", type=Path, required=True,
+        help="output directory (must be new or empty unless --force)",
+    )  # fmt: skip
+    e.add_argument("--force", action="store_true", help="write into a non-empty OUTDIR")
     e.set_defaults(run=run_evaluate)
     return e
 
@@ -217,6 +225,7 @@ def run_evaluate(args: argparse.Namespace) -> int:
         raise TampError(f"--episodes must be at least 1, got {args.episodes}")
     if args.seed + args.episodes - 1 > MAX_SEED:
         raise TampError(f"--seed {args.seed} + --episodes {args.episodes} pass seed {MAX_SEED}")
+    check_output_dir(args.output, args.force)  # before the episodes, not after them
     planners = []
     for item in args.planners:
         name, _, encoding = item.partition(":")

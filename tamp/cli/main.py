@@ -8,14 +8,15 @@ exit codes, one error format). Building the parser imports no planner and no Dra
 from __future__ import annotations
 
 import argparse
+import sys
 from collections.abc import Sequence
 
 from tamp.cli import compare, episodes, planning, scene
-from tamp.cli.common import run_guarded
+from tamp.cli.common import EXIT_BAD_INPUT, Parser, UsageError, run_guarded
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = Parser(
         prog="tamp",
         description="Belief-space task planning for a two-arm shape sorter.",
         epilog="Run 'tamp COMMAND --help' for the options of each command.",
@@ -29,5 +30,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    try:
+        args = build_parser().parse_args(argv)
+    except UsageError as e:
+        print(e, file=sys.stderr)
+        return EXIT_BAD_INPUT
     return run_guarded(args.command, args.run, args)

@@ -19,6 +19,7 @@ from tamp.cli.common import (
     seed,
 )
 from tamp.errors import TampError
+from tamp.io import check_writable
 
 
 def add_parsers(sub: SubParsers) -> None:
@@ -106,6 +107,7 @@ def run_generate(args: argparse.Namespace) -> int:
     from tamp.domain.generate import generate
     from tamp.domain.instance import dump
 
+    check_writable(args.output)
     inst = generate(args.pieces, args.seed, args.colours, args.noise, noise_model=args.noise_model)
     dump(inst, args.output)
     print(f"wrote {args.output} ({inst.n} pieces, seed {args.seed})")

@@ -25,28 +25,27 @@ from tamp.encodings.classical import encode_classical
 from tamp.encodings.costs import PDDL_DIGITS
 from tamp.encodings.htn import encode_htn
 from tamp.errors import TampError
+from tamp.io import atomic_directory, write_atomic
 
 ExportCosts = Literal["constant", "integer", "real"]
 EXPORT_COSTS: tuple[ExportCosts, ...] = ("constant", "integer", "real")
+EXPORT_FILES = frozenset({"domain.pddl", "problem.pddl", "domain.hddl", "problem.hddl"})
 
 
 def export(inst: Instance, out_dir: str | Path, costs: ExportCosts = "constant") -> list[Path]:
     """Write domain.pddl, problem.pddl, domain.hddl and problem.hddl into ``out_dir``.
 
     Integer costs are scaled by the instance's ``cost_scale`` (costs.py).
-    Files are written to temporary names and renamed, so a failure leaves none half-done.
+    The four are one set: written into a temporary directory that then replaces
+    ``out_dir`` whole (``tamp.io.atomic_directory``), so a crash leaves the old four or
+    the new four, never a mix; a folder holding other files is refused before any work.
     """
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    texts = pddl_texts(inst, costs)
-    paths = []
-    for name, text in texts.items():
-        tmp = out / f".{name}.tmp"
-        tmp.write_text(text)
-        paths.append((tmp, out / name))
-    for tmp, final in paths:
-        tmp.replace(final)
-    return [final for _, final in paths]
+    with atomic_directory(out, EXPORT_FILES) as tmp:
+        texts = pddl_texts(inst, costs)
+        for name, text in texts.items():
+            write_atomic(tmp / name, text)
+    return [out / name for name in texts]
 
 
 def pddl_texts(inst: Instance, costs: ExportCosts = "constant") -> dict[str, str]:
@@ -116,10 +115,14 @@ def all_example_files() -> dict[str, str]:
 
 
 def write_examples(out_dir: Path) -> list[Path]:
-    out_dir.mkdir(parents=True, exist_ok=True)
-    paths = []
-    for fname, text in all_example_files().items():
-        path = out_dir / fname
-        path.write_text(text)
-        paths.append(path)
-    return paths
+    """Write every example's files into ``out_dir``, replacing it whole (one set)."""
+    names = frozenset(
+        f"{name}{suffix}"
+        for name in EXAMPLES
+        for suffix in ("-domain.pddl", ".json", ".pddl", "-domain.hddl", ".hddl")
+    )
+    with atomic_directory(out_dir, names) as tmp:
+        files = all_example_files()
+        for fname, text in files.items():
+            write_atomic(tmp / fname, text)
+    return [out_dir / fname for fname in files]

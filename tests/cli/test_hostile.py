@@ -70,14 +70,20 @@ def _parser() -> argparse.ArgumentParser:
 def run_cli(argv: list[str], hang_s: int = HANG_S) -> Outcome:
     """``tamp ARGV`` in this process, as ``tamp.cli.main.main`` runs it (with the parser
     built once): its exit code, stderr, and any traceback."""
-    from tamp.cli.common import run_guarded
+    from tamp.cli.common import UsageError, run_guarded
 
     err = io.StringIO()
     try:
-        with _alarm(hang_s), contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        with (
+            _alarm(hang_s),
+            contextlib.redirect_stderr(err),
+            contextlib.redirect_stdout(io.StringIO()),
+        ):
             args = _parser().parse_args(argv)
             code = run_guarded(args.command, args.run, args)
-    except SystemExit as e:  # argparse
+    except UsageError as e:  # what main prints for a bad command line
+        return Outcome(2, f"{e}\n")
+    except SystemExit as e:  # argparse's own exits (--help)
         code = e.code if isinstance(e.code, int) else 2
     except Hang:
         return Outcome(None, err.getvalue(), hung=True)

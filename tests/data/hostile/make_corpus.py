@@ -106,7 +106,9 @@ def instance_cases() -> dict[str, tuple[str | bytes, str]]:
     for key in ("table_observations", "rotation_observations"):
         for v in (10**6, 5000, 101, -1, 10**30):
             add(f"init-{key}-{v}", _with(f"init.{key}", v))
-    add("init-held-rotations-huge", _with("init", {"holding": "d1", "rotation_observations": 10**6}))
+    add(
+        "init-held-rotations-huge", _with("init", {"holding": "d1", "rotation_observations": 10**6})
+    )
     add("init-observations-float", _with("init.table_observations", 3.5))
     add("init-observations-bool", _with("init.table_observations", True))
     add("init-observations-string", _with("init.table_observations", "3"))
@@ -116,7 +118,10 @@ def instance_cases() -> dict[str, tuple[str | bytes, str]]:
     add("nan-literal", text.replace('"rho": 1.0', '"rho": NaN'))
     add("infinity-literal", text.replace('"rho": 1.0', '"rho": Infinity'))
     add("neg-infinity-literal", text.replace('"rho": 1.0', '"rho": -Infinity'))
-    add("int-5000-digits", text.replace('"table_observations": 0', '"table_observations": ' + "9" * 5000))
+    add(
+        "int-5000-digits",
+        text.replace('"table_observations": 0', '"table_observations": ' + "9" * 5000),
+    )
     add("int-5000-digits-sim", text.replace("0.934842", "1" + "0" * 5000))
     add("float-huge-exponent", text.replace("0.934842", "1e99999"))
     add("float-tiny-exponent", text.replace("0.934842", "1e-99999"))
