@@ -5,7 +5,7 @@ killed with its group at timeout + grace), except inside a daemonic process such
 Dask worker, which may not fork that child: there each run is a fresh
 ``python -m tamp.planners.isolation`` in a new session (the task as JSON on stdin, the
 ``PlanResult`` as JSON on stdout), killed with every descendant should it outlive
-its backstop. Each run gets a working directory of its own (Fast Downward writes
+its backstop. Each run works in a directory of its own, the runner child's (Fast Downward writes
 ``output.sas`` into its cwd).
 
 Every exit path kills the whole tree: the runner kills its child's group in a
@@ -34,7 +34,6 @@ import signal
 import socket
 import subprocess
 import sys
-import tempfile
 import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
@@ -170,12 +169,13 @@ def execute(task: Task) -> dict[str, Any]:
         isolation = "subprocess" if mp.current_process().daemon else "fork"
     start = time.perf_counter()
     try:
-        with tempfile.TemporaryDirectory(prefix="tamp-run-") as cwd:
-            if isolation == "fork":
-                with contextlib.chdir(cwd), _reap_on_interrupt():
-                    result = solve_here(task)
-            else:
-                result = solve_in_subprocess(task, cwd)
+        # No directory of its own here: the runner's child works in one the watchdog
+        # removes even when this process is killed.
+        if isolation == "fork":
+            with _reap_on_interrupt():
+                result = solve_here(task)
+        else:
+            result = solve_in_subprocess(task)
     except Exception as e:
         wall = time.perf_counter() - start
         result = failed(task, Status.CRASH, wall, f"{type(e).__name__}: {e}")
