@@ -43,6 +43,7 @@ Relax = list[tuple[RigidBody, RigidBody, float]]
 INSERT_MARGIN = 0.005
 """At INSERT the held piece is INSERT_STANDOFF (1 cm) from the ball: its margin there."""
 FALLBACK_IK_TRIES = 6
+"""Collision-constrained IK solves for a grasp or insertion whose analytic rolls all fail."""
 BRANCH_BOX = np.array([0.6, 0.6, 0.6, 0.6, 0.6, 0.6, 2 * np.pi])
 """How far (rad) a grasp IK from a nearby posture may move each joint (joint 7 turns the
 roll, which the candidates set afterwards)."""
@@ -52,7 +53,6 @@ the GRASP solved later from it (a slightly different posture) is still clear."""
 NEAR = 0.2
 """A grasp IK starting with the TCP this close (m) to its goal, pointing down, is seeded
 from where the arm is rather than from the grid."""
-"""Collision-constrained IK solves for a grasp or insertion whose analytic rolls all fail."""
 
 
 def bound_for(relax: Relax) -> float:
@@ -108,11 +108,10 @@ class GoalResolver:
             return model.clearance(q) >= slack
 
     def _blocked(self, model: ArmModel, q: Array, what: str) -> MotionError:
-        a, b, d = model.closest_pair(q)
         return MotionError(
             MotionFailure.GOAL_IN_COLLISION,
-            f"{model.arm.value} {what} is blocked: {a} comes within {d * 1000:.1f} mm of {b} "
-            "(move the other arm or the piece, or choose another target)",
+            f"the {model.arm.value}'s {what} is blocked: {model.describe_closest(q)} (move "
+            "the other arm or the piece, or choose another target)",
         )
 
     def grasp_relax(self, model: ArmModel, state: MotionState, label: str) -> Relax:

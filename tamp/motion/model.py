@@ -39,6 +39,7 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.inverse_kinematics import MinimumDistanceLowerBoundConstraint
 from pydrake.multibody.plant import CoulombFriction, MultibodyPlant
 from pydrake.multibody.tree import (
+    BodyIndex,
     FixedOffsetFrame,
     Frame,
     ModelInstanceIndex,
@@ -464,6 +465,24 @@ class ArmModel:
         true = d + self.padding[robot, other]
         padded = d if pads is None else true - pads[robot, other]
         return float(padded.min()), float(true.min())
+
+    def describe_closest(self, q: Array, true_distance: bool = False) -> str:
+        """The pair nearest to violating its margin at ``q`` (or, with ``true_distance``,
+        the nearest pair), in words."""
+        rc = self.checker.CalcRobotClearance(vec(q), INFLUENCE)
+        d = np.asarray(rc.distances(), float)
+        if d.size == 0:
+            return "nothing within 10 cm"
+        robot = [int(i) for i in rc.robot_indices()]
+        other = [int(i) for i in rc.other_indices()]
+        pads = self.padding[robot, other]
+        i = int(np.argmin(d + pads if true_distance else d))
+        r, o = robot[i], other[i]
+        a, b = self.plant.get_body(BodyIndex(r)).name(), self.plant.get_body(BodyIndex(o)).name()
+        pad = float(pads[i])
+        true = float(d[i]) + pad
+        where = f"{-true * 1000:.1f} mm inside" if true < 0 else f"{true * 1000:.1f} mm from"
+        return f"{a} is {where} {b} (margin {pad * 1000:.0f} mm)"
 
     def closest_pair(self, q: Array) -> tuple[str, str, float]:
         """The bodies of the smallest padded distance at ``q`` (for error messages)."""

@@ -133,10 +133,10 @@ class MotionPlanner:
         q0 = np.clip(q0, model.lower, model.upper)
         _, start_true = model.clearances(q0)
         if start_true < -START_TOLERANCE:
-            a, b, d = model.closest_pair(q0)
             raise MotionError(
                 MotionFailure.START_IN_COLLISION,
-                f"the {arm.value} starts in collision: {a} is {-d * 1000:.1f} mm inside {b}",
+                f"the {arm.value} starts in collision: "
+                f"{model.describe_closest(q0, true_distance=True)}",
             )
         t_ik = time.perf_counter()
         resolved = self.goals.resolve(state, arm, target, deadline)
@@ -171,6 +171,8 @@ class MotionPlanner:
             timed = retime(model, found.path)
         except RetimeError as e:
             raise MotionError(MotionFailure.OPTIMISATION_FAILED, str(e)) from None
+        if not timed.toppra:
+            attempts.notes.append("Toppra failed on every grid: conservative timing")
         checks = MotionChecks(
             min_clearance=found.check.min_clearance,
             samples=found.check.samples,

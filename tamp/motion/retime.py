@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 from pydrake.multibody.optimization import CalcGridPointsOptions, Toppra
-from pydrake.trajectories import PathParameterizedTrajectory, Trajectory
+from pydrake.trajectories import PathParameterizedTrajectory, PiecewisePolynomial, Trajectory
 
 from tamp.motion.model import ArmModel
 from tamp.motion.station_geometry import vec
@@ -28,9 +28,11 @@ CHECK_DT = 0.002
 """Seconds between the samples of the dense limit check."""
 GRID_POINTS = 20
 """Toppra's time grows with its grid (1 to 2 ms a point on this machine). With 20 points a
-straight move's duration is within 0.1 % of a 400-point grid's and a curved one's within a
+straight move's duration is within 0.1 % of a 200-point grid's and a curved one's within a
 few per cent (bench/motion.py measures it on every move)."""
-FINE_GRID_POINTS = 400
+FINE_GRID_POINTS = 200
+RETRY_GRIDS = ((1, 0), (2, 3), (1, 7), (3, 1))
+"""(factor, extra): the grids tried, factor * points + extra points each."""
 LIMIT_TOLERANCE = 1e-3
 """Relative excess over a limit the dense check accepts (numerical noise)."""
 
@@ -43,6 +45,8 @@ class Retimed:
     optimal_duration: float
     velocity_ratio: float
     acceleration_ratio: float
+    toppra: bool = True
+    """False when Toppra failed on every grid and the conservative timing was used."""
 
 
 class RetimeError(Exception):
@@ -69,25 +73,40 @@ def limit_ratios(
     return vr, ar
 
 
-def toppra_grid(path: Trajectory, fine: bool = False) -> Array:
-    """Toppra's grid over the path: GRID_POINTS (or FINE_GRID_POINTS) points at least, more
-    where the path bends."""
+def toppra_grid(path: Trajectory, points: int) -> Array:
+    """Toppra's grid over the path: ``points`` points at least, more where it bends."""
     options = CalcGridPointsOptions()
     options.max_err = 1e-3
-    options.min_points = FINE_GRID_POINTS if fine else GRID_POINTS
-    options.max_seg_length = (path.end_time() - path.start_time()) / options.min_points
+    options.min_points = points
+    options.max_seg_length = (path.end_time() - path.start_time()) / points
     return np.asarray(Toppra.CalcGridPoints(path, options), float)
 
 
-def retime(model: ArmModel, path: Trajectory, fine: bool = False) -> Retimed:
-    """The time-optimal q(t) along ``path`` (any parameterisation) within the limits."""
-    grid = toppra_grid(path, fine)
-    toppra = Toppra(path, model.plant, vec(grid))
+def solve_toppra(model: ArmModel, path: Trajectory, points: int) -> Any:
+    """Toppra's s(t) on a grid of at least ``points`` points; None when it fails."""
+    toppra = Toppra(path, model.plant, vec(toppra_grid(path, points)))
     toppra.AddJointVelocityLimit(vec(-model.velocity), vec(model.velocity))
     toppra.AddJointAccelerationLimit(vec(-model.acceleration), vec(model.acceleration))
-    s_of_t: Any = toppra.SolvePathParameterization()
+    return toppra.SolvePathParameterization()
+
+
+def retime(model: ArmModel, path: Trajectory, fine: bool = False) -> Retimed:
+    """The time-optimal q(t) along ``path`` (any parameterisation) within the limits.
+
+    Toppra's backward pass can fail numerically at one grid point of an optimised path
+    ("failed to find the maximum path acceleration at knot k"); another grid moves the
+    points, so it is retried on RETRY_GRIDS, and when every grid fails the path gets the
+    conservative timing below (``Retimed.toppra`` False; its ``optimal_duration`` is then
+    that timing's)."""
+    base = FINE_GRID_POINTS if fine else GRID_POINTS
+    s_of_t: Any = None
+    for factor, extra in RETRY_GRIDS:
+        s_of_t = solve_toppra(model, path, factor * base + extra)
+        if s_of_t is not None:
+            break
+    toppra = s_of_t is not None
     if s_of_t is None:
-        raise RetimeError("Toppra found no time parameterisation of the path")
+        s_of_t = conservative_timing(path, model.velocity, model.acceleration)
     optimal = float(s_of_t.end_time() - s_of_t.start_time())
     vr, ar = limit_ratios(path, s_of_t, model.velocity, model.acceleration)
     k = max(1.0, vr, math.sqrt(ar))
@@ -96,4 +115,32 @@ def retime(model: ArmModel, path: Trajectory, fine: bool = False) -> Retimed:
         s_of_t.ScaleTime(k * (1.0 + LIMIT_TOLERANCE))
         vr, ar = limit_ratios(path, s_of_t, model.velocity, model.acceleration)
     duration = float(s_of_t.end_time() - s_of_t.start_time())
-    return Retimed(PathParameterizedTrajectory(path, s_of_t), duration, optimal, vr, ar)
+    if vr > 1 + LIMIT_TOLERANCE or ar > 1 + LIMIT_TOLERANCE:
+        raise RetimeError(f"the retimed path exceeds a limit ({vr:.3f}, {ar:.3f})")
+    return Retimed(PathParameterizedTrajectory(path, s_of_t), duration, optimal, vr, ar, toppra)
+
+
+def conservative_timing(path: Any, velocity: Array, acceleration: Array) -> Any:
+    """A feasible, not optimal, s(t) for when Toppra fails: a trapezoid in s whose speed V
+    and acceleration A satisfy, at every s, |q_i'| V <= v_i and |q_i''| V^2 + |q_i'| A <= a_i
+    (the bounds of qdot = q' sdot and qddot = q'' sdot^2 + q' sddot)."""
+    s = np.linspace(path.start_time(), path.end_time(), 2001)
+    d1 = np.abs(np.asarray(path.MakeDerivative(1).vector_values(s))).max(axis=1) + 1e-12
+    d2 = np.abs(np.asarray(path.MakeDerivative(2).vector_values(s))).max(axis=1)
+    V = float(min(np.min(velocity / d1), np.min(np.sqrt(acceleration / (2 * d2 + 1e-12)))))
+    A = float(np.min((acceleration - d2 * V**2) / d1))
+    length = path.end_time() - path.start_time()
+    if length < V**2 / A:  # no cruise: a triangle
+        V = math.sqrt(A * length)
+    ta = V / A
+    tc = (length - V**2 / A) / V
+    breaks = [0.0, ta, ta + tc, 2 * ta + tc]
+    s0 = path.start_time()
+    values = [s0, s0 + V**2 / (2 * A), s0 + length - V**2 / (2 * A), s0 + length]
+    rates = [0.0, V, V, 0.0]
+    if tc <= 1e-9:
+        breaks, values, rates = [0.0, ta, 2 * ta], [s0, s0 + length / 2, s0 + length], [0, V, 0]
+    # Cubic Hermite pieces through quadratic pieces' ends and slopes reproduce them exactly.
+    return PiecewisePolynomial.CubicHermite(
+        breaks, np.array([values]), np.array([rates], dtype=float)
+    )

@@ -5,10 +5,11 @@ In order, until one passes the fine check (``tamp.motion.collision``):
 1. the straight joint-space line (what KinematicTrajectoryOptimization returns without
    collision constraints: the shortest path);
 2. KinematicTrajectoryOptimization (cubic B-splines, SNOPT) under the position, velocity
-   and acceleration limits with ``MinimumDistanceLowerBoundConstraint`` (over the checker,
-   so every margin and filter applies) at COLLISION_SAMPLES points, warm-started from the
-   line; where the fine check still finds a sample too close, a constraint is added there
-   and the program solved again from its last solution (REFINE_ROUNDS times);
+   and acceleration limits with ``MinimumDistanceLowerBoundConstraint`` at
+   COLLISION_SAMPLES points, warm-started from the line, then from the line bent through
+   its worst configuration pushed out of collision along the distance gradient; where the
+   fine check still finds a sample too close, a constraint is added there and the program
+   solved again from its last solution (REFINE_ROUNDS times);
 3. an RRT-Connect path over the checker, shortcut and fitted by a B-spline, as the warm
    start (or, when the optimiser fails from it, the fit itself if it passes), repeated
    with fresh trees until the deadline.
@@ -31,7 +32,7 @@ from pydrake.solvers import SnoptSolver, SolverOptions
 from pydrake.trajectories import BsplineTrajectory, PiecewisePolynomial, Trajectory
 
 from tamp.motion.collision import PathCheck, check_path
-from tamp.motion.model import ENV_MARGIN, ArmModel
+from tamp.motion.model import ENV_MARGIN, INFLUENCE, ArmModel
 from tamp.motion.station_geometry import vec
 from tamp.motion.types import Method
 
@@ -44,12 +45,17 @@ REFINE_ROUNDS = 3
 MAJOR_ITERATIONS = 40
 """A warm start that has not converged in this many major iterations is unlikely to; the
 search moves on to a sampled seed."""
-SECONDS_PER_ITERATION = 0.05
+SECONDS_PER_ITERATION = 0.08
 """What one major iteration costs here (about 10 collision constraints): the cap on the
 iterations when the deadline is near."""
 DURATION_SLACK = 1.2
 POSITION_MARGIN = 0.005
 """Radians: the optimised path stays this far inside the position limits."""
+STAGE_SHARE = 0.3
+PUSH_STEPS = 40
+PUSH_STEP = 0.05
+"""Radians per step along the distance gradient when pushing a detour's via point out."""
+PUSH_CLEARANCE = 0.03
 RRT_STEP = 0.25
 RRT_GOAL_BIAS = 0.2
 SHORTCUTS = 40
@@ -239,9 +245,19 @@ class PathSearch:
             return Found(line(q0, q1), Method.STRAIGHT, check, 0), attempts
         attempts.notes.append(f"straight line too close at s = {check.bad_s[0]:.3f}")
         straight = bspline_through(np.column_stack([q0, q1]))
-        found = self.optimise_checked(q0, q1, straight, attempts, deadline, floor, Method.KTO)
+        stage = self._stage_deadline(deadline)
+        found = self.optimise_checked(q0, q1, straight, attempts, stage, floor, Method.KTO)
         if found is not None:
             return found, attempts
+        # A detour seed: the line bent through its most colliding configuration pushed out
+        # of collision along the signed distance's gradient.
+        stage = self._stage_deadline(deadline)
+        via = self.push_out(self._worst_on_line(q0, q1), stage)
+        if via is not None:
+            guess = bspline_through(np.column_stack([q0, via, q1]))
+            found = self.optimise_checked(q0, q1, guess, attempts, stage, floor, Method.KTO)
+            if found is not None:
+                return found, attempts
         # Sampling-based seeds: RRT-Connect (a fresh tree each round) until the deadline.
         while time.perf_counter() < deadline:
             waypoints = self.rrt_connect(q0, q1, deadline)
@@ -273,6 +289,37 @@ class PathSearch:
             if fitted.ok:
                 return Found(fit, Method.SAMPLED, fitted, attempts.tries)
         attempts.notes.append("the smoothed RRT path was too close")
+        return None
+
+    @staticmethod
+    def _stage_deadline(deadline: float) -> float:
+        """Each optimisation stage gets STAGE_SHARE of the time left, so the sampling
+        fallback keeps a share of the budget."""
+        now = time.perf_counter()
+        return now + STAGE_SHARE * max(0.0, deadline - now)
+
+    def _worst_on_line(self, q0: Array, q1: Array) -> Array:
+        """The configuration of the straight line with the smallest padded clearance."""
+        qs = line_function(q0, q1)(np.linspace(0.0, 1.0, 41)[1:-1])
+        return np.asarray(qs[:, int(np.argmin([self.model.clearance(q) for q in qs.T]))])
+
+    def push_out(self, q: Array, deadline: float) -> Array | None:
+        """Follow the gradient of the smallest padded distance until every pair clears its
+        margin by PUSH_CLEARANCE (None if that takes more than PUSH_STEPS steps)."""
+        m = self.model
+        q = q.copy()
+        for _ in range(PUSH_STEPS):
+            if time.perf_counter() > deadline:
+                return None
+            rc = m.checker.CalcRobotClearance(vec(q), INFLUENCE)
+            d = np.asarray(rc.distances(), float)
+            if d.size == 0 or d.min() >= PUSH_CLEARANCE:
+                return q
+            grad = np.asarray(rc.jacobians(), float)[int(np.argmin(d))]
+            norm = float(np.linalg.norm(grad))
+            if norm < 1e-9:
+                return None
+            q = np.clip(q + PUSH_STEP * grad / norm, m.lower + 0.05, m.upper - 0.05)
         return None
 
     # --- 4. sampling ------------------------------------------------------------------------
