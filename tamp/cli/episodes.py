@@ -160,7 +160,11 @@ def run_run(args: argparse.Namespace) -> int:
         max_replans=args.max_replans,
         forced_failures=args.forced_failures,
     )
-    episode = run_episode(inst, AbstractWorld(inst, args.seed, faults), config)
+    from tamp.cli.status import live_status
+
+    what = f"episode of {inst.n} pieces, {args.planner}, limit {args.timeout:g} s per plan"
+    with live_status(what):
+        episode = run_episode(inst, AbstractWorld(inst, args.seed, faults), config)
     if not args.quiet:
         print(format_timeline(episode))
         print()

@@ -152,11 +152,14 @@ def run_belief(args: argparse.Namespace) -> int:
 
 
 def run_plan(args: argparse.Namespace) -> int:
+    from tamp.cli.status import live_status, verdict
     from tamp.domain.instance import load
     from tamp.planners.runner import solve
 
     inst = load(args.instance)
-    r = solve(inst, args.planner, args.encoding, args.timeout, args.memory)
+    what = f"{args.planner} on {args.encoding}, {inst.n} pieces, limit {args.timeout:g} s"
+    with live_status(what):
+        r = solve(inst, args.planner, args.encoding, args.timeout, args.memory)
     if args.json:
         print(json.dumps(r.to_json(), indent=2))
     else:
@@ -168,8 +171,10 @@ def run_plan(args: argparse.Namespace) -> int:
             f"; status {r.status.value}, cost {cost}{blind}, {len(r.plan)} actions, "
             f"planner {r.planner} ({r.encoding}), wall time {r.wall_time_s:.2f} s"
         )
-        if r.message and not r.status.has_plan:
-            print(f"; {r.message.splitlines()[0][:300]}")
+        said = [ln.strip() for ln in r.message.splitlines() if ln.strip(" |")]
+        if said and not r.status.has_plan:
+            print(f"; {said[0][:300]}")
+        print(f"; {verdict(r, args.timeout)}")
     return EXIT_OK if r.status.has_plan else EXIT_FAILED
 
 

@@ -9,6 +9,7 @@ import argparse
 from pathlib import Path
 
 from tamp.cli.common import EXIT_OK, SubParsers, int_in, seconds
+from tamp.errors import TampError
 
 
 def add_parsers(sub: SubParsers) -> None:
@@ -24,8 +25,15 @@ def add_parsers(sub: SubParsers) -> None:
     )
     v.add_argument("scenario", nargs="?", type=Path, default=None, help="scenario YAML or JSON")
     v.add_argument(
-        "--host", default=None, help="interface Meshcat listens on (default localhost; '*': all)"
-    )
+        "--host", default=None,
+        help="interface Meshcat listens on (default localhost); any other than loopback "
+        "('*': every interface) needs --allow-remote",
+    )  # fmt: skip
+    v.add_argument(
+        "--allow-remote", action="store_true",
+        help="let Meshcat listen beyond loopback: anyone who reaches this machine sees the "
+        "scene and moves the arms",
+    )  # fmt: skip
     v.add_argument(
         "--port", type=int_in(1, 65535), default=None, help="port (default: first free from 7000)"
     )
@@ -62,13 +70,35 @@ def add_parsers(sub: SubParsers) -> None:
 
 
 def run_view(args: argparse.Namespace) -> int:
+    from tamp.sim.scenario import scenario_from_path
     from tamp.sim.view import view
 
+    host = args.host if args.host is not None else scenario_from_path(args.scenario).meshcat.host
+    if not _loopback(host):
+        if not args.allow_remote:
+            raise TampError(
+                f"Meshcat host {host!r} listens beyond this machine; pass --allow-remote to "
+                "mean it, or use localhost"
+            )
+        where = "every interface" if host in ("*", "0.0.0.0", "::") else repr(host)
+        print(f"warning: Meshcat listens on {where}: anyone who reaches it sees the scene and "
+              "moves the arms", flush=True)  # fmt: skip
     try:
         view(args.scenario, args.host, args.port, args.duration)
     except KeyboardInterrupt:  # the normal way to stop the viewer
         print("stopped", flush=True)
     return EXIT_OK
+
+
+def _loopback(host: str) -> bool:
+    import ipaddress
+
+    if host == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        return False
 
 
 def run_render(args: argparse.Namespace) -> int:
