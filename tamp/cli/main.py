@@ -11,7 +11,7 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from tamp.cli import compare, episodes, planning, scene
+from tamp.cli import compare, episodes, planning, robot, scene
 from tamp.cli.common import EXIT_BAD_INPUT, Parser, UsageError, run_guarded
 
 
@@ -24,6 +24,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     planning.add_parsers(sub)
     scene.add_parsers(sub)
+    robot.add_parsers(sub)
     episodes.add_parsers(sub)
     compare.add_parsers(sub)
     return parser

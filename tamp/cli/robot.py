@@ -1,0 +1,86 @@
+"""``tamp perceive`` (the perception pipeline's stages on a rendered frame) and ``tamp motion``
+(a planned move of one arm, shown in Meshcat).
+
+pydrake and OpenCV are imported only when a command runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from tamp.cli.common import EXIT_OK, SubParsers, int_in, seed
+from tamp.domain.shapes import SHAPE_IDS
+
+PERCEIVE_VIEWS = ("table", "show", "cavity")  # tamp.perception.perceive.VIEWS, without cv2
+
+
+def _distance(text: str) -> float:
+    value = float(text)
+    if not 0.3 <= value <= 1.0:
+        raise argparse.ArgumentTypeError(f"must be a distance in 0.3..1.0 m, got {text!r}")
+    return value
+
+
+def add_parsers(sub: SubParsers) -> None:
+    p = sub.add_parser(
+        "perceive",
+        help="render the camera, run the perception pipeline and write every stage as images",
+        description="Render the Kinect's view of a scenario (YAML, or an instance JSON whose "
+        "truth places the pieces; default: the ten-piece scenario) with simulated sensor "
+        "noise, run the OpenCV pipeline (temporal + Gaussian filtering, HSV/watershed "
+        "segmentation, 3-D centroids, template matching) and write each stage as a PNG "
+        "(frame, filtered, depth, masks, markers, labelled contours, matched templates) plus "
+        "the observation as observation.json.",
+    )
+    p.add_argument("scenario", nargs="?", type=Path, default=None, help="scenario YAML or JSON")
+    p.add_argument("-o", "--output", type=Path, required=True, help="folder to write into")
+    p.add_argument(
+        "--view", choices=PERCEIVE_VIEWS, default="table",
+        help="table (default: every piece on the table), show (one piece held face on before "
+        "the camera) or cavity (the catcher presents one cavity to the camera)",
+    )  # fmt: skip
+    p.add_argument(
+        "--frames", type=int_in(1, 100), default=5,
+        help="noisy frames averaged by the temporal filter (default 5)",
+    )  # fmt: skip
+    p.add_argument("--seed", type=seed, default=0, help="seed of the sensor noise (default 0)")
+    p.add_argument(
+        "--shape", choices=SHAPE_IDS, default=None,
+        help="with --view show: the piece to hold (default: the scenario's first piece)",
+    )  # fmt: skip
+    p.add_argument(
+        "--distance", type=_distance, default=0.6,
+        help="with --view show: metres from the camera to the held piece (default 0.6)",
+    )  # fmt: skip
+    p.add_argument(
+        "--yaw", type=float, default=0.0,
+        help="with --view show: the held piece's rotation in degrees (default 0)",
+    )  # fmt: skip
+    p.add_argument(
+        "--cavity", choices=SHAPE_IDS, default="trapezoid",
+        help="with --view cavity: the cavity the catcher presents (default trapezoid)",
+    )  # fmt: skip
+    p.set_defaults(run=run_perceive)
+
+
+def run_perceive(args: argparse.Namespace) -> int:
+    from tamp.perception.perceive import run_perceive as perceive
+    from tamp.sim.scenario import scenario_from_path
+
+    report = perceive(
+        scenario_from_path(args.scenario),
+        args.output,
+        view=args.view,
+        frames=args.frames,
+        seed=args.seed,
+        show_shape=args.shape,
+        show_distance=args.distance,
+        show_yaw_deg=args.yaw,
+        cavity=args.cavity,
+    )
+    for path in report.files:
+        print(path)
+    total = sum(report.timings.values())
+    print(f"wrote {len(report.files)} files to {args.output} ({total * 1000:.0f} ms of pipeline)")
+    return EXIT_OK
