@@ -12,8 +12,8 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/tamp run --world abstract --pieces 10 --planner tamp-htn --encoding htn --seed 1 \
-		--log build/demo-episode.json
+	$(BIN)/tamp run --world drake --pieces 10 --planner tamp-htn --encoding htn --seed 1 \
+		--record build/episode.html --log build/episode-log.json
 	$(BIN)/tamp render -o build/scene.png
 
 test: $(STAMP)

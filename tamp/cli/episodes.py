@@ -90,9 +90,10 @@ def add_run_parser(subparsers: SubParsers) -> argparse.ArgumentParser:
         "inserted; 1: the episode failed; 2: bad input.",
     )
     r.add_argument(
-        "--world", choices=("abstract",), default="abstract",
-        help="abstract: samples the spec's stochastic model from the instance's truth "
-        "(default abstract)",
+        "--world", choices=("abstract", "drake"), default="abstract",
+        help="abstract: samples the spec's stochastic model from the instance's truth; "
+        "drake: two simulated WAMs seen through the simulated Kinect, the instance built "
+        "from pixels (default --pieces 10, planner tamp-htn) (default abstract)",
     )  # fmt: skip
     r.add_argument(
         "--instance", type=Path, default=None,
@@ -119,6 +120,9 @@ def add_run_parser(subparsers: SubParsers) -> argparse.ArgumentParser:
     )  # fmt: skip
     _add_common(r, many=False)
     r.add_argument("--log", type=Path, default=None, help="write the event log to this JSON file")
+    from tamp.cli.drake import add_drake_options
+
+    add_drake_options(r)
     r.add_argument("--quiet", action="store_true", help="print the summary only")
     r.set_defaults(run=run_run)
     return r
@@ -134,6 +138,10 @@ def run_run(args: argparse.Namespace) -> int:
     from tamp.executive.timeline import format_summary, format_timeline
     from tamp.worlds.abstract import AbstractWorld, FaultConfig
 
+    if args.world == "drake":
+        from tamp.cli.drake import run_drake
+
+        return run_drake(args)
     if (args.instance is None) == (args.pieces is None):
         raise TampError("give exactly one of --pieces N and --instance FILE")
     if args.log is not None:

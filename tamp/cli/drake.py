@@ -1,0 +1,101 @@
+"""``tamp run --world drake``: one episode on the simulated WAMs, with a progress display."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from collections.abc import Sequence
+from pathlib import Path
+
+from tamp.cli.common import EXIT_FAILED, EXIT_OK
+from tamp.errors import TampError
+
+DEFAULT_RECORD = Path("build/episode.html")
+DEFAULT_LOG = Path("build/episode-log.json")
+DEFAULT_PLANNER = "tamp-htn"
+
+
+def add_drake_options(p: argparse.ArgumentParser) -> None:
+    """The options only the Drake world reads."""
+    p.add_argument(
+        "--meshcat", action="store_true",
+        help="drake world: serve Drake's Meshcat live on localhost (prints its address)",
+    )  # fmt: skip
+    p.add_argument(
+        "--record", type=Path, default=None,
+        help=f"drake world: write the self-contained HTML replay here (default {DEFAULT_RECORD})",
+    )  # fmt: skip
+    p.add_argument(
+        "--ask", action="store_true",
+        help="drake world: a person at the terminal answers receive_feedback",
+    )  # fmt: skip
+
+
+def _terminal_ask(blob: str, guess: str, candidates: Sequence[str]) -> str:
+    while True:
+        answer = input(
+            f"Which shape is {blob}? ({', '.join(candidates)}; planner guesses {guess}) "
+        )
+        answer = answer.strip() or guess
+        if answer in candidates:
+            return answer
+        print(f"  not one of {', '.join(candidates)}")
+
+
+def _given(option: str) -> bool:
+    return any(a == option or a.startswith(option + "=") for a in sys.argv[1:])
+
+
+def run_drake(args: argparse.Namespace) -> int:
+    from tqdm import tqdm
+
+    from tamp.executive.loop import ExecutiveConfig, run_episode
+    from tamp.executive.timeline import format_summary, format_timeline
+    from tamp.io import write_atomic
+    from tamp.worlds.drake import DrakeConfig, DrakeWorld, ProgressWorld
+
+    if args.instance is not None:
+        raise TampError(
+            "--world drake builds its instance from pixels: give --pieces, not --instance"
+        )
+    planner = args.planner if _given("--planner") else DEFAULT_PLANNER
+    encoding = args.encoding or "htn"
+    log = args.log or DEFAULT_LOG
+    record = args.record or DEFAULT_RECORD
+    config = DrakeConfig(
+        pieces=args.pieces or 10,
+        seed=args.seed,
+        wrong_answer_rate=args.wrong_answer_rate,
+        meshcat=args.meshcat,
+        record=record,
+    )
+    executive = ExecutiveConfig(
+        planner=planner,
+        encoding=encoding,
+        timeout_s=args.timeout,
+        max_replans=args.max_replans,
+        forced_failures=args.forced_failures,
+    )
+    start = time.perf_counter()
+    with DrakeWorld(config, ask=_terminal_ask if args.ask else None) as world:
+        if world.meshcat is not None and args.meshcat:
+            print(f"Meshcat: {world.meshcat.web_url()}")
+        instance = world.start()
+        with tqdm(total=0, unit="action", file=sys.stderr, disable=args.quiet) as bar:
+            episode = run_episode(instance, ProgressWorld(world, bar), executive)
+    wall = time.perf_counter() - start
+    if not args.quiet:
+        print(format_timeline(episode))
+        print()
+    print(format_summary(episode.summary))
+    s = world.sim.stats
+    print(
+        f"drake world: {wall:.1f} s wall, {s.sim_time:.1f} s simulated "
+        f"(simulation {s.wall_time:.1f} s, {s.realtime_factor:.2f}x real time), motion "
+        f"{world.stats.motion_s:.1f} s, perception {world.stats.perception_s:.1f} s"
+    )
+    write_atomic(log, json.dumps(episode.to_json(), indent=1) + "\n")
+    print(f"wrote {log} and {record}")
+    return EXIT_OK if episode.summary.success else EXIT_FAILED

@@ -1,0 +1,63 @@
+"""The Drake world end to end: from a rendered image to an inserted piece."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from pydrake.math import RigidTransform
+
+from tamp.domain.actions import DomainAction
+from tamp.domain.scene import TABLE_TOP_Z
+from tamp.domain.shapes import PIECE_HEIGHT
+from tamp.executive.events import ReplanEvent, ReplanReason
+from tamp.executive.loop import ExecutiveConfig, run_episode
+from tamp.sim.recording import external_urls
+from tamp.worlds.drake import DrakeConfig, DrakeWorld, kit_and_layout
+
+HTN = ExecutiveConfig(planner="tamp-htn", encoding="htn", timeout_s=30.0)
+
+
+def test_the_layout_is_seeded_and_the_kit_has_its_size() -> None:
+    kit, layout = kit_and_layout(3, 5)
+    assert (kit, layout) == kit_and_layout(3, 5)
+    assert len(kit) == 3 and sorted(p.shape for p in layout) == sorted(kit)
+
+
+def test_a_one_piece_episode_from_pixels_to_an_inserted_piece(tmp_path: Path) -> None:
+    replay = tmp_path / "replay.html"
+    with DrakeWorld(DrakeConfig(pieces=1, seed=0, record=replay)) as world:
+        instance = world.start()
+        assert instance.truth is None and instance.n == 1
+        episode = run_episode(instance, world, HTN)
+        assert episode.summary.success, episode.summary.failure
+        assert world.sim.piece_pose(world.sim.pieces[0]).translation()[2] < -1.0  # in the ball
+    html = replay.read_text()
+    assert external_urls(html) == []
+    assert "animation" in html.lower() and len(html) > 100_000
+
+
+@pytest.mark.slow
+def test_a_dropped_piece_is_replanned_and_still_inserted() -> None:
+    dropped: list[str] = []
+
+    def drop(world: DrakeWorld, action: DomainAction, phase: str) -> None:
+        if phase == "lifted" and not dropped:
+            label = world.sim.held_piece()
+            assert label is not None
+            X = world.sim.piece_pose(label)
+            p = X.translation()
+            world.sim.open_gripper()
+            world.sim.set_piece_pose(
+                label,
+                RigidTransform([p[0] - 0.03, p[1] + 0.02, TABLE_TOP_Z + PIECE_HEIGHT / 2 + 0.002]),
+            )
+            world.sim.advance(0.5)
+            dropped.append(label)
+
+    with DrakeWorld(DrakeConfig(pieces=1, seed=0), fault=drop) as world:
+        episode = run_episode(world.start(), world, HTN)
+    assert dropped
+    reasons = [e.reason for e in episode.events if isinstance(e, ReplanEvent)]
+    assert ReplanReason.GRASP_FAILED in reasons
+    assert episode.summary.success and episode.summary.grasp_failures == 1
