@@ -178,10 +178,9 @@ def test_plan_optimal_json(thesis_file: Path, capsys: pytest.CaptureFixture[str]
 
 
 def test_plan_unknown_planner(thesis_file: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    with pytest.raises(SystemExit) as info:
-        main(["plan", str(thesis_file), "--planner", "no-such-planner"])
-    assert info.value.code == 2
-    assert "no-such-planner" in capsys.readouterr().err
+    assert main(["plan", str(thesis_file), "--planner", "no-such-planner"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "no-such-planner" in err[0]  # one line, not usage and error
 
 
 def test_export(thesis_file: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -360,18 +360,19 @@ def test_dump_overwrites_atomically(tmp_path: Path, monkeypatch: pytest.MonkeyPa
     assert load(path) == new
     assert [p.name for p in tmp_path.iterdir()] == ["inst.json"]
 
-    # A crash half-way through writing leaves the previous file intact.
-    real_write = Path.write_text
+    # A crash before the rename (after the temporary is written) leaves the previous
+    # file intact and no temporary behind.
+    import tamp.io
 
-    def half_write(self: Path, text: str, *args: Any, **kwargs: Any) -> int:
-        real_write(self, text[: len(text) // 2], *args, **kwargs)
-        raise OSError("disk full")
+    def crash(src: object, dst: object) -> None:
+        raise OSError(28, "disk full")
 
-    monkeypatch.setattr(Path, "write_text", half_write)
-    with pytest.raises(OSError):
+    monkeypatch.setattr(tamp.io.os, "replace", crash)
+    with pytest.raises(tamp.io.OutputError, match="disk full"):
         dump(old, path)
     monkeypatch.undo()
     assert load(path) == new
+    assert [p.name for p in tmp_path.iterdir()] == ["inst.json"]
 
 
 def test_load_bad_file_names_path_and_field(tmp_path: Path) -> None:
