@@ -7,7 +7,10 @@
   so a 0.05 piece fits with room. The tool centre point gripper_tcp is 0.115 beyond the tool
   plate, 0.013 above the finger tips: a 0.03 piece grasped at its middle clears the table.
   Finger pads and pieces have a friction coefficient of 1.0; a 0.05 kg piece (0.49 N) needs
-  only 0.25 N of squeeze per finger, and each finger can push 20 N.
+  only 0.25 N of squeeze per finger, and each finger can push 20 N. The pads are rigid
+  hydroelastic and the pieces compliant, so a grip is two pressure patches that also resist
+  the piece turning about the squeeze axis (a point contact would let it swing).
+  tamp.sim.gripper servos each finger towards a point beyond closed: about 6-7 N of grip.
 -->
 <robot name="gripper" xmlns:drake="http://drake.mit.edu">
   <material name="gripper_dark">
@@ -50,6 +53,7 @@
       <origin xyz="0 0.005 0.084" rpy="0 0 0"/>
       <geometry><box size="0.02 0.01 0.088"/></geometry>
       <drake:proximity_properties>
+        <drake:rigid_hydroelastic/>
         <drake:mu_dynamic value="1.0"/>
         <drake:mu_static value="1.0"/>
       </drake:proximity_properties>
@@ -71,6 +75,7 @@
       <origin xyz="0 -0.005 0.084" rpy="0 0 0"/>
       <geometry><box size="0.02 0.01 0.088"/></geometry>
       <drake:proximity_properties>
+        <drake:rigid_hydroelastic/>
         <drake:mu_dynamic value="1.0"/>
         <drake:mu_static value="1.0"/>
       </drake:proximity_properties>

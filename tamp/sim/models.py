@@ -57,6 +57,17 @@ DECAL_ABOVE = 0.001
 """A decal spans the tangent plane from DECAL_BELOW inside to DECAL_ABOVE outside, so its
 outer face shows a little above the curved surface from centre to rim."""
 FRICTION = 1.0
+PIECE_HYDROELASTIC_MODULUS = 1.0e7
+"""Pa: the pieces are compliant hydroelastic bodies (a stiff plastic, softened so that a
+4 ms step resolves the contact); the table top, the ball and the finger pads are rigid
+hydroelastic, so every contact a grasp depends on is a pressure patch with torsional
+friction, not a single point."""
+PIECE_MARGIN = 1e-4
+"""m: hydroelastic margin of the pieces: contact starts this far out, so a resting piece's
+patch does not switch on and off from one step to the next (chatter)."""
+PIECE_DISSIPATION = 50.0
+"""s/m: Hunt-Crossley dissipation of the pieces; 10 left a resting piece rocking in a limit
+cycle at a 4 ms step, 50 brings it to rest within a few steps."""
 
 Array = npt.NDArray[np.float64]
 
@@ -227,9 +238,25 @@ def _inertia_xml(inertia: Array) -> str:
     return "".join(f"<{k}>{_num(inertia[i, j], 15)}</{k}>" for k, i, j in keys)
 
 
-_FRICTION_XML = (
-    f"<drake:proximity_properties><drake:mu_dynamic>{FRICTION}</drake:mu_dynamic>"
-    f"<drake:mu_static>{FRICTION}</drake:mu_static></drake:proximity_properties>"
+_MU_XML = (
+    f"<drake:mu_dynamic>{FRICTION}</drake:mu_dynamic><drake:mu_static>{FRICTION}</drake:mu_static>"
+)
+_RIGID_XML = (
+    f"<drake:proximity_properties><drake:rigid_hydroelastic/>{_MU_XML}</drake:proximity_properties>"
+)
+BALL_RESOLUTION = 0.01
+"""m: edge length of the rigid ball's hydroelastic surface mesh."""
+_RIGID_BALL_XML = _RIGID_XML.replace(
+    "<drake:rigid_hydroelastic/>",
+    f"<drake:rigid_hydroelastic/><drake:mesh_resolution_hint>{BALL_RESOLUTION}"
+    "</drake:mesh_resolution_hint>",
+)
+_COMPLIANT_XML = (
+    "<drake:proximity_properties><drake:compliant_hydroelastic/>"
+    f"<drake:hydroelastic_margin>{PIECE_MARGIN:g}</drake:hydroelastic_margin>"
+    f"<drake:hydroelastic_modulus>{PIECE_HYDROELASTIC_MODULUS:g}</drake:hydroelastic_modulus>"
+    f"<drake:hunt_crossley_dissipation>{PIECE_DISSIPATION:g}</drake:hunt_crossley_dissipation>"
+    f"{_MU_XML}</drake:proximity_properties>"
 )
 _SDF_HEAD = '<?xml version="1.0"?>\n<sdf version="1.9" xmlns:drake="http://drake.mit.edu">\n'
 
@@ -246,11 +273,72 @@ def piece_sdf(shape: Shape) -> str:
         f"</inertial>\n"
         f'      <visual name="visual"><geometry>{mesh}</geometry>'
         f"<material><diffuse>{_f((*shape.rgb, 1.0))}</diffuse></material></visual>\n"
-        f"      <!-- contact uses the outline's convex hull (Drake's rule for meshes) -->\n"
-        f'      <collision name="collision"><geometry><mesh><uri>{shape.id}.obj</uri>'
-        f"<drake:declare_convex/></mesh></geometry>{_FRICTION_XML}</collision>\n"
+        f"      <!-- contact: the convex hull as a tetrahedral mesh (hull_tet_mesh) -->\n"
+        f'      <collision name="collision"><geometry><mesh><uri>{shape.id}.vtk</uri>'
+        f"</mesh></geometry>{_COMPLIANT_XML}</collision>\n"
         "    </link>\n  </model>\n</sdf>\n"
     )
+
+
+def convex_hull_ccw(polygon: Array) -> Array:
+    """The convex hull's vertices of an outline, counter-clockwise, without collinear ones."""
+    from shapely.geometry import MultiPoint
+
+    hull = MultiPoint([tuple(p) for p in polygon]).convex_hull.simplify(0.0)
+    pts = np.asarray(hull.exterior.coords)[:-1]
+    x, y = pts[:, 0], pts[:, 1]
+    area = 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+    return pts if area > 0 else pts[::-1]
+
+
+@dataclass(frozen=True)
+class TetMesh:
+    vertices: Array
+    tets: npt.NDArray[np.int64]
+    """(M, 4), each with positive volume."""
+
+
+def hull_tet_mesh(polygon: Array, height: float) -> TetMesh:
+    """The contact mesh of a piece: the prism over the outline's convex hull, cut into
+    tetrahedra that all share the centroid, each bottom and top face fanned from its centre.
+
+    Drake's compliant-hydroelastic pressure is zero on the surface and greatest at the one
+    interior vertex (the centroid). Fanning the faces from their centres makes a piece
+    resting on a face touch in one pressure polygon per hull edge (at least three), so it
+    sits still at a 4 ms step; Drake's own mesh of a convex shape fans the faces from a
+    vertex, which leaves the triangle and both trapezia standing on one or two contact
+    points, rocking.
+    """
+    hull = convex_hull_ccw(polygon)
+    n, h = len(hull), height / 2
+    vertices = np.vstack(
+        [np.column_stack([hull, np.full(n, -h)]), np.column_stack([hull, np.full(n, h)]),
+         [[0.0, 0.0, -h], [0.0, 0.0, h], [0.0, 0.0, 0.0]]]
+    )  # fmt: skip
+    bottom, top, centre = 2 * n, 2 * n + 1, 2 * n + 2
+    tets = []
+    for i in range(n):
+        j = (i + 1) % n
+        tets += [(bottom, j, i, centre), (top, n + i, n + j, centre)]
+        tets += [(i, j, n + j, centre), (i, n + j, n + i, centre)]
+    out = []
+    for t in tets:
+        a, b, c, d = vertices[list(t)]
+        volume = float(np.dot(np.cross(b - a, c - a), d - a))
+        out.append(t if volume > 0 else (t[1], t[0], t[2], t[3]))
+    return TetMesh(vertices, np.array(out, dtype=np.int64))
+
+
+def vtk_text(mesh: TetMesh, title: str) -> str:
+    """Legacy-VTK unstructured grid of tetrahedra (the format Drake reads for compliant
+    hydroelastic meshes)."""
+    lines = ["# vtk DataFile Version 2.0", f"{title}; generated by `python -m tamp.sim.models`"]
+    lines += ["ASCII", "DATASET UNSTRUCTURED_GRID", f"POINTS {len(mesh.vertices)} double"]
+    lines += [f"{_num(x)} {_num(y)} {_num(z)}" for x, y, z in mesh.vertices]
+    lines += [f"CELLS {len(mesh.tets)} {5 * len(mesh.tets)}"]
+    lines += [f"4 {a} {b} {c} {d}" for a, b, c, d in mesh.tets]
+    lines += [f"CELL_TYPES {len(mesh.tets)}", *(["10"] * len(mesh.tets))]
+    return "\n".join(lines) + "\n"
 
 
 def cavity_normals(n: int = len(SHAPES)) -> Array:
@@ -315,7 +403,7 @@ def sphere_sdf() -> str:
         f"<cylinder><radius>{STUB_RADIUS}</radius><length>{STUB_LENGTH}</length></cylinder>"
         "</geometry></collision>",
         f'      <collision name="ball"><pose>{_f(c)} 0 0 0</pose><geometry><sphere>'
-        f"<radius>{SPHERE_RADIUS}</radius></sphere></geometry>{_FRICTION_XML}</collision>",
+        f"<radius>{SPHERE_RADIUS}</radius></sphere></geometry>{_RIGID_BALL_XML}</collision>",
         "    </link>",
         f'    <frame name="sphere_centre" attached_to="sphere"><pose>{_f(c)} 0 0 0</pose></frame>',
     ]
@@ -351,7 +439,7 @@ def table_sdf() -> str:
             f'      <visual name="{name}">{box}'
             f"<material><diffuse>{_f(TABLE_RGBA)}</diffuse></material></visual>"
         )
-        extra = _FRICTION_XML if name == "top" else ""
+        extra = _RIGID_XML if name == "top" else ""
         lines.append(f'      <collision name="{name}">{box}{extra}</collision>')
     return "\n".join([*lines, "    </link>", "  </model>", "</sdf>", ""])
 
@@ -367,6 +455,7 @@ def generated_files() -> dict[str, str]:
         h = PIECE_HEIGHT / 2
         out[f"pieces/{s.id}.obj"] = obj_text(prism_mesh(s.polygon(), -h, h), f"piece {s.id}")
         out[f"pieces/{s.id}.sdf"] = piece_sdf(s)
+        out[f"pieces/{s.id}.vtk"] = vtk_text(hull_tet_mesh(s.polygon(), PIECE_HEIGHT), s.id)
         decal = prism_mesh(s.polygon(CAVITY_SCALE), -DECAL_BELOW, DECAL_ABOVE)
         out[f"sphere/cavity_{s.id}.obj"] = obj_text(decal, f"cavity decal {s.id}")
     out["sphere.sdf"] = sphere_sdf()

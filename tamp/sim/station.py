@@ -33,7 +33,12 @@ from pydrake.geometry import (
 )
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.parsing import LoadModelDirectives, ProcessModelDirectives
-from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, MultibodyPlant
+from pydrake.multibody.plant import (
+    AddMultibodyPlant,
+    AddMultibodyPlantSceneGraph,
+    MultibodyPlant,
+    MultibodyPlantConfig,
+)
 from pydrake.multibody.tree import ModelInstanceIndex
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.sensors import CameraInfo, RgbdSensor
@@ -107,15 +112,22 @@ def add_station(
     meshcat: Meshcat | None = None,
     weld_pieces: bool = False,
     before_finalize: Callable[[MultibodyPlant], None] | None = None,
+    plant_config: MultibodyPlantConfig | None = None,
 ) -> StationParts:
     """Add the plant, scene graph, camera and (with ``meshcat``) visualisation to ``builder``.
 
     ``weld_pieces`` welds the pieces at their poses instead of letting them float (the
     viewer does this, so that its sliders move only the arms and fingers).
     ``before_finalize`` is called with the plant just before it is finalised, e.g. to add
-    geometry of the caller's own (``tamp.sim.poses`` adds the camera's lines of sight).
+    geometry of the caller's own (``tamp.sim.poses`` adds the camera's lines of sight) or to
+    give actuators PD gains (``tamp.sim.controllers``).
+    ``plant_config`` sets the plant's step, contact model and solver (``tamp.sim.simulation``
+    passes its own); None: ``scenario.time_step`` with Drake's defaults.
     """
-    plant, scene_graph = AddMultibodyPlantSceneGraph(builder, scenario.time_step)
+    if plant_config is None:
+        plant, scene_graph = AddMultibodyPlantSceneGraph(builder, scenario.time_step)
+    else:
+        plant, scene_graph = AddMultibodyPlant(plant_config, builder)
     plant.set_name("plant")
     parser = make_parser(plant)
     ProcessModelDirectives(LoadModelDirectives(SCENE_DIRECTIVES), plant, parser)
@@ -166,11 +178,12 @@ def build_station(
     meshcat: Meshcat | None = None,
     weld_pieces: bool = False,
     before_finalize: Callable[[MultibodyPlant], None] | None = None,
+    plant_config: MultibodyPlantConfig | None = None,
 ) -> Station:
     """A diagram of the station alone; the camera's images are exported as ``rgb_image``,
     ``depth_image`` and ``label_image``."""
     builder = DiagramBuilder()
-    parts = add_station(builder, scenario, meshcat, weld_pieces, before_finalize)
+    parts = add_station(builder, scenario, meshcat, weld_pieces, before_finalize, plant_config)
     if parts.camera is not None:
         builder.ExportOutput(parts.camera.color_image_output_port(), "rgb_image")
         builder.ExportOutput(parts.camera.depth_image_32F_output_port(), "depth_image")
