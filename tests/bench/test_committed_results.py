@@ -10,6 +10,7 @@ import importlib.util
 import json
 import re
 import statistics
+import sys
 from pathlib import Path
 from types import ModuleType
 
@@ -26,9 +27,10 @@ TIMES = ("planning s", "wall s")
 
 
 def _script(name: str) -> ModuleType:
-    spec = importlib.util.spec_from_file_location(name, ROOT / "bench" / f"{name}.py")
+    spec = importlib.util.spec_from_file_location(f"bench_{name}", ROOT / "bench" / f"{name}.py")
     assert spec is not None and spec.loader is not None
     module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # dataclasses look their module up while defining
     spec.loader.exec_module(module)
     return module
 
