@@ -78,7 +78,10 @@ LAYOUT_YS = (-0.20, -0.05, 0.10, 0.25, 0.40)
 """The table slots (m): two rows of five inside the picker's top-down reach, as the default
 scenario's; a seeded episode puts its pieces on seeded slots with a seeded jitter and yaw."""
 LAYOUT_JITTER = 0.015
-SHOW_SIGN = 1.0
+SHOW_CORRECTION = 0.0
+"""Weight of the show's rotation in correcting the planned grasp before an insertion. Off:
+measured on a held triangle, the show's rotation relative to the planned grasp carried a
+bias of about 1 degree against an in-hand turn of 0.3 degree, so correcting made it worse."""
 SERVO_ROUNDS = 3
 SERVO_TOLERANCE = 5e-4
 """rad: the joint error the world leaves at a grasp or an insertion."""
@@ -210,6 +213,7 @@ class DrakeWorld:
         self._blobs: dict[str, _Tracked] = {}
         self._remaining = set(self.kit)
         self._held: HeldPiece | None = None
+        self._grasp: HeldPiece | None = None  # as planned at the pick
         self._held_blob: str | None = None
         self._shows: list[PerceivedBlob] = []
         self._offsets: list[np.ndarray] = []
@@ -331,7 +335,7 @@ class DrakeWorld:
         grasp = self._move(Arm.PICKER, Target.grasp(blob))
         grip = self.sim.close_gripper()
         assert grasp.grasp is not None
-        self._held, self._held_blob = grasp.grasp, blob
+        self._held, self._held_blob, self._grasp = grasp.grasp, blob, grasp.grasp
         try:
             self._move(Arm.PICKER, Target.lift())
         except MotionError:
@@ -396,7 +400,7 @@ class DrakeWorld:
         label = self.sim.held_piece()
         if self._held is None or self._held_blob != blob or label is None:
             return Outcome(False, message=f"cannot insert {blob}: not held")
-        self._held = self._aligned(self._held, shape)
+        self._held = self._aligned(self._grasp or self._held, shape)
         self._move(Arm.PICKER, Target.pre_insert(shape))
         self._move(Arm.PICKER, Target.insert(shape))
         true_shape = self.sim.shape_of(label)
@@ -434,9 +438,14 @@ class DrakeWorld:
         if not math.isfinite(var):
             return replace(held, shape=shape)
         turn = mean if mean <= period / 2 else mean - period
-        # The centroid seen in the hand, across the approach axis (along it the grasp's
-        # planned depth is better than a face seen edge-on to the depth noise).
-        return replace(held, shape=shape, yaw_deg=held.yaw_deg + SHOW_SIGN * turn)
+        # Where the shows saw the piece's centroid across the approach axis, in the TCP frame
+        # (the fingers centre a piece only along their travel). Along the axis the plan's
+        # depth is kept: correcting it was measured to move the piece off the cavity.
+        centre = np.mean(self._offsets, axis=0) if self._offsets else np.asarray(held.offset)
+        offset = (float(centre[0]), float(centre[1]), held.offset[2])
+        return replace(
+            held, shape=shape, yaw_deg=held.yaw_deg - SHOW_CORRECTION * turn, offset=offset
+        )
 
     def _state(self) -> MotionState:
         pieces = []
