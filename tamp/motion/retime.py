@@ -33,7 +33,12 @@ few per cent (bench/motion.py measures it on every move)."""
 FINE_GRID_POINTS = 200
 RETRY_GRIDS = ((1, 0), (2, 3), (1, 7), (3, 1))
 """(factor, extra): the grids tried, factor * points + extra points each."""
+REGRID_ABOVE = 1.02
+REGRID_FACTOR = 4
+"""When the dense check asks for a slow-down over REGRID_ABOVE, Toppra runs again on a grid
+REGRID_FACTOR times finer."""
 LIMIT_TOLERANCE = 1e-3
+SCALE_ROUNDS = 4
 """Relative excess over a limit the dense check accepts (numerical noise)."""
 
 
@@ -101,19 +106,31 @@ def retime(model: ArmModel, path: Trajectory, fine: bool = False) -> Retimed:
     base = FINE_GRID_POINTS if fine else GRID_POINTS
     s_of_t: Any = None
     for factor, extra in RETRY_GRIDS:
-        s_of_t = solve_toppra(model, path, factor * base + extra)
+        points = factor * base + extra
+        s_of_t = solve_toppra(model, path, points)
         if s_of_t is not None:
             break
     toppra = s_of_t is not None
     if s_of_t is None:
         s_of_t = conservative_timing(path, model.velocity, model.acceleration)
-    optimal = float(s_of_t.end_time() - s_of_t.start_time())
     vr, ar = limit_ratios(path, s_of_t, model.velocity, model.acceleration)
     k = max(1.0, vr, math.sqrt(ar))
-    if k > 1.0 + LIMIT_TOLERANCE:
+    if toppra and k > REGRID_ABOVE and not fine:
+        # A bendy path outruns the coarse grid between its points: a finer one.
+        finer = solve_toppra(model, path, REGRID_FACTOR * points)
+        if finer is not None:
+            s_of_t = finer
+            vr, ar = limit_ratios(path, s_of_t, model.velocity, model.acceleration)
+            k = max(1.0, vr, math.sqrt(ar))
+    optimal = float(s_of_t.end_time() - s_of_t.start_time())
+    for _ in range(SCALE_ROUNDS):
+        # (Samples fall elsewhere once scaled, so a peak missed before can show: repeat.)
+        if vr <= 1.0 + LIMIT_TOLERANCE and ar <= 1.0 + LIMIT_TOLERANCE:
+            break
         s_of_t = s_of_t.Clone()
-        s_of_t.ScaleTime(k * (1.0 + LIMIT_TOLERANCE))
+        s_of_t.ScaleTime(max(k, 1.0 + LIMIT_TOLERANCE) * (1.0 + LIMIT_TOLERANCE))
         vr, ar = limit_ratios(path, s_of_t, model.velocity, model.acceleration)
+        k = max(1.0, vr, math.sqrt(ar))
     duration = float(s_of_t.end_time() - s_of_t.start_time())
     if vr > 1 + LIMIT_TOLERANCE or ar > 1 + LIMIT_TOLERANCE:
         raise RetimeError(f"the retimed path exceeds a limit ({vr:.3f}, {ar:.3f})")

@@ -45,13 +45,12 @@ REFINE_ROUNDS = 3
 MAJOR_ITERATIONS = 40
 """A warm start that has not converged in this many major iterations is unlikely to; the
 search moves on to a sampled seed."""
-SECONDS_PER_ITERATION = 0.08
+SECONDS_PER_ITERATION = 0.05
 """What one major iteration costs here (about 10 collision constraints): the cap on the
 iterations when the deadline is near."""
 DURATION_SLACK = 1.2
 POSITION_MARGIN = 0.005
 """Radians: the optimised path stays this far inside the position limits."""
-STAGE_SHARE = 0.3
 PUSH_STEPS = 40
 PUSH_STEP = 0.05
 """Radians per step along the distance gradient when pushing a detour's via point out."""
@@ -245,17 +244,15 @@ class PathSearch:
             return Found(line(q0, q1), Method.STRAIGHT, check, 0), attempts
         attempts.notes.append(f"straight line too close at s = {check.bad_s[0]:.3f}")
         straight = bspline_through(np.column_stack([q0, q1]))
-        stage = self._stage_deadline(deadline)
-        found = self.optimise_checked(q0, q1, straight, attempts, stage, floor, Method.KTO)
+        found = self.optimise_checked(q0, q1, straight, attempts, deadline, floor, Method.KTO)
         if found is not None:
             return found, attempts
         # A detour seed: the line bent through its most colliding configuration pushed out
         # of collision along the signed distance's gradient.
-        stage = self._stage_deadline(deadline)
-        via = self.push_out(self._worst_on_line(q0, q1), stage)
+        via = self.push_out(self._worst_on_line(q0, q1), deadline)
         if via is not None:
             guess = bspline_through(np.column_stack([q0, via, q1]))
-            found = self.optimise_checked(q0, q1, guess, attempts, stage, floor, Method.KTO)
+            found = self.optimise_checked(q0, q1, guess, attempts, deadline, floor, Method.KTO)
             if found is not None:
                 return found, attempts
         # Sampling-based seeds: RRT-Connect (a fresh tree each round) until the deadline.
@@ -290,13 +287,6 @@ class PathSearch:
                 return Found(fit, Method.SAMPLED, fitted, attempts.tries)
         attempts.notes.append("the smoothed RRT path was too close")
         return None
-
-    @staticmethod
-    def _stage_deadline(deadline: float) -> float:
-        """Each optimisation stage gets STAGE_SHARE of the time left, so the sampling
-        fallback keeps a share of the budget."""
-        now = time.perf_counter()
-        return now + STAGE_SHARE * max(0.0, deadline - now)
 
     def _worst_on_line(self, q0: Array, q1: Array) -> Array:
         """The configuration of the straight line with the smallest padded clearance."""
