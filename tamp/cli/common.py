@@ -124,6 +124,14 @@ def seed(text: str) -> int:
     return int_in(0, MAX_SEED)(text)
 
 
+def positive(text: str) -> float:
+    """A finite number above 0 (a width, a scale)."""
+    x = _finite(text)
+    if not 0 < x <= 1e6:
+        raise argparse.ArgumentTypeError(f"expected a number in (0, 1e6], got {text!r}")
+    return x
+
+
 def probability(text: str) -> float:
     """A number in [0, 1] (a rate, a noise std on similarities in [0, 1])."""
     x = _finite(text)

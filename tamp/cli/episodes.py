@@ -20,6 +20,7 @@ from tamp.cli.common import (
     add_noise,
     add_planner,
     int_in,
+    positive,
     probabilities,
     probability,
     seconds,
@@ -68,7 +69,7 @@ def _add_common(p: argparse.ArgumentParser, many: bool) -> None:
         "rotation error left in the belief (docs/domain-rules.md; default off)",
     )  # fmt: skip
     p.add_argument(
-        "--pose-softness", type=float, default=0.1,
+        "--pose-softness", type=positive, default=0.1,
         help="width of the pose-error model's rise around the tolerance (default 0.1)",
     )  # fmt: skip
 
