@@ -27,9 +27,10 @@ def test_the_layout_is_seeded_and_the_kit_has_its_size() -> None:
 
 
 @pytest.mark.xfail(
-    reason="open: the piece reaches its cavity about 4 mm off its axis in the cavity plane "
-    "(hexagon tolerance 2.6 mm), with the arms on their goals and the in-hand offset measured "
-    "by the show; see the issue-14 report",
+    reason="open: the hexagon reaches its cavity 4.9 mm off the cavity's axis (tolerance "
+    "2.6 mm) although the motion layer planned it 0.1 mm off, the picker is on its goal to "
+    "5e-4 rad and the show measures the in-hand offset to 0.1 mm: the planning model and "
+    "the simulated station disagree on where the cavity or the held piece is",
     strict=False,
 )
 def test_a_one_piece_episode_from_pixels_to_an_inserted_piece(tmp_path: Path) -> None:
