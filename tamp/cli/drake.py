@@ -86,6 +86,7 @@ def run_drake(args: argparse.Namespace) -> int:
         with tqdm(total=0, unit="action", file=sys.stderr, disable=args.quiet) as bar:
             episode = run_episode(instance, ProgressWorld(world, bar), executive)
     wall = time.perf_counter() - start
+    write_atomic(log, json.dumps(episode.to_json(), indent=1) + "\n")
     if not args.quiet:
         print(format_timeline(episode))
         print()
@@ -96,6 +97,5 @@ def run_drake(args: argparse.Namespace) -> int:
         f"(simulation {s.wall_time:.1f} s, {s.realtime_factor:.2f}x real time), motion "
         f"{world.stats.motion_s:.1f} s, perception {world.stats.perception_s:.1f} s"
     )
-    write_atomic(log, json.dumps(episode.to_json(), indent=1) + "\n")
     print(f"wrote {log} and {record}")
     return EXIT_OK if episode.summary.success else EXIT_FAILED

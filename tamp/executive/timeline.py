@@ -47,8 +47,9 @@ def _describe_observation(e: ObservationEvent) -> str:
         )
     sims = ", ".join(f"{s} {x:.2f}" for s, x in v["similarity"].items())
     est = "-" if v["estimate_deg"] is None else f"{v['estimate_deg']:.1f}"
+    seen = "-" if v["rotation_deg"] is None else f"{v['rotation_deg']:.1f}"  # a failed show
     return (
-        f"show {v['blob']}: m = {v['m']}, rotation {v['rotation_deg']:.1f} deg "
+        f"show {v['blob']}: m = {v['m']}, rotation {seen} deg "
         f"(estimate {est}), eps_rot = {v['eps_rot']:.3g}; S row {sims}; "
         f"ML {v['ml_shape']}, eta {v['eta']:.3f}"
     )
