@@ -7,16 +7,27 @@ pydrake and OpenCV are imported only when a command runs.
 from __future__ import annotations
 
 import argparse
+import math
 from pathlib import Path
 
 from tamp.cli.common import EXIT_OK, SubParsers, int_in, seed
-from tamp.domain.shapes import SHAPE_IDS
+from tamp.errors import TampError
 
 PERCEIVE_VIEWS = ("table", "show", "cavity")  # tamp.perception.perceive.VIEWS, without cv2
 
 
+def _number(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
+    return value
+
+
 def _distance(text: str) -> float:
-    value = float(text)
+    value = _number(text)
     if not 0.3 <= value <= 1.0:
         raise argparse.ArgumentTypeError(f"must be a distance in 0.3..1.0 m, got {text!r}")
     return value
@@ -46,7 +57,7 @@ def add_parsers(sub: SubParsers) -> None:
     )  # fmt: skip
     p.add_argument("--seed", type=seed, default=0, help="seed of the sensor noise (default 0)")
     p.add_argument(
-        "--shape", choices=SHAPE_IDS, default=None,
+        "--shape", default=None, metavar="SHAPE",
         help="with --view show: the piece to hold (default: the scenario's first piece)",
     )  # fmt: skip
     p.add_argument(
@@ -54,19 +65,25 @@ def add_parsers(sub: SubParsers) -> None:
         help="with --view show: metres from the camera to the held piece (default 0.6)",
     )  # fmt: skip
     p.add_argument(
-        "--yaw", type=float, default=0.0,
+        "--yaw", type=_number, default=0.0,
         help="with --view show: the held piece's rotation in degrees (default 0)",
     )  # fmt: skip
     p.add_argument(
-        "--cavity", choices=SHAPE_IDS, default="trapezoid",
+        "--cavity", default="trapezoid", metavar="SHAPE",
         help="with --view cavity: the cavity the catcher presents (default trapezoid)",
     )  # fmt: skip
     p.set_defaults(run=run_perceive)
 
 
 def run_perceive(args: argparse.Namespace) -> int:
+    from tamp.domain.shapes import SHAPE_IDS
     from tamp.perception.perceive import run_perceive as perceive
     from tamp.sim.scenario import scenario_from_path
+
+    # Shape ids are checked here: the shapes module needs NumPy, which --help must not load.
+    for option, value in (("--shape", args.shape), ("--cavity", args.cavity)):
+        if value is not None and value not in SHAPE_IDS:
+            raise TampError(f"{option}: unknown shape {value!r} (one of {', '.join(SHAPE_IDS)})")
 
     report = perceive(
         scenario_from_path(args.scenario),

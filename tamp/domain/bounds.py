@@ -34,7 +34,8 @@ RANGES: dict[str, tuple[float, float, str]] = {
     "sigma_obs": (1e-6, 10.0, "m"),
     "nu_obs_deg": (1e-3, 360.0, "deg"),
     "sigma0": (1e-6, 100.0, "m"),
-    "rho": (0.0, 1000.0, ""),
+    # Past 1e6 even two pieces leave the integer cost scale no precision (encodings.scale).
+    "rho": (0.0, 1e6, ""),
     "p": (1.0, 20.0, ""),
 }
 

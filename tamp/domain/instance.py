@@ -427,10 +427,6 @@ def _validate_params(p: Params) -> None:
     for name, ok, message in checks:
         if not ok:
             raise InstanceError(f"params.{name}", f"{message}, got {getattr(p, name)!r}")
-
-
-def _validate_similarity(inst: Instance) -> None:
-    n = inst.n
     # Ranges the maths handles in floating point and the encodings in bounded size
     # (tamp.domain.bounds; stated in docs/limits.md).
     for name in RANGES:
@@ -441,6 +437,10 @@ def _validate_similarity(inst: Instance) -> None:
     levels = levels_error(p)
     if levels:
         raise InstanceError(f"params.{levels[0]}", levels[1])
+
+
+def _validate_similarity(inst: Instance) -> None:
+    n = inst.n
     if len(inst.similarity) != n:
         raise InstanceError(
             "similarity", f"must have {n} rows (one per blob), got {len(inst.similarity)}"
@@ -452,12 +452,12 @@ def _validate_similarity(inst: Instance) -> None:
             where = f"similarity[{i}][{j}]"
             if not 0.0 <= v <= 1.0:
                 raise InstanceError(where, f"must lie in [0, 1], got {v!r}")
+            if 0.0 < v < MIN_SIMILARITY:
+                raise InstanceError(where, f"must be 0 or at least {MIN_SIMILARITY:g}, got {v!r}")
             if inst.blobs[i].colour != inst.shapes[j].colour and v != 0.0:
                 raise InstanceError(
                     where,
                     f"must be 0 across colours ({inst.blobs[i].id} is {inst.blobs[i].colour}, "
-            if 0.0 < v < MIN_SIMILARITY:
-                raise InstanceError(where, f"must be 0 or at least {MIN_SIMILARITY:g}, got {v!r}")
                     f"{inst.shapes[j].id} is {inst.shapes[j].colour}), got {v!r}",
                 )
     # Each colour block needs a perfect matching on the support of S (and of the
@@ -496,15 +496,15 @@ def _validate_init(inst: Instance) -> None:
         raise InstanceError(
             "init.rotation_observations", f"must be non-negative, got {init.rotation_observations}"
         )
-    if init.picker not in PICKER_POSES:
-        raise InstanceError(
-            "init.picker", f"must be one of {', '.join(PICKER_POSES)}, got {init.picker!r}"
-        )
     for key in ("table_observations", "rotation_observations"):
         if getattr(init, key) > MAX_LEVEL:
             raise InstanceError(
                 f"init.{key}", f"must be at most {MAX_LEVEL}, got {getattr(init, key)}"
             )
+    if init.picker not in PICKER_POSES:
+        raise InstanceError(
+            "init.picker", f"must be one of {', '.join(PICKER_POSES)}, got {init.picker!r}"
+        )
     if init.catcher != "neutral" and not (
         init.catcher.startswith("cavity:") and init.catcher[7:] in SHAPE_COLOURS
     ):
