@@ -27,7 +27,7 @@ def test_the_layout_is_seeded_and_the_kit_has_its_size() -> None:
 
 
 @pytest.mark.xfail(
-    reason="open: the hexagon reaches its cavity 4.9 mm off the cavity's axis (tolerance "
+    reason="open, not every run: the hexagon has reached its cavity 4.9 mm off the cavity's axis (tolerance "
     "2.6 mm) although the motion layer planned it 0.1 mm off, the picker is on its goal to "
     "5e-4 rad and the show measures the in-hand offset to 0.1 mm: the planning model and "
     "the simulated station disagree on where the cavity or the held piece is",
