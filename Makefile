@@ -4,17 +4,23 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test test-slow lint bench domains models render view clean notebooks notebooks-html
+.PHONY: demo demo-drake test test-slow lint bench domains models render view clean notebooks notebooks-html
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install -q -e ".[dev]"
 	touch $(STAMP)
 
+# The ten-piece episode in the abstract world, then the Drake scene as the Kinect sees it.
 demo: $(STAMP)
+	$(BIN)/tamp run --world abstract --pieces 10 --planner tamp-htn --encoding htn --seed 1 \
+		--log build/demo-episode.json
+	$(BIN)/tamp render -o build/scene.png
+
+# The same kit on the simulated arms (work in progress: slow, and insertions still miss).
+demo-drake: $(STAMP)
 	$(BIN)/tamp run --world drake --pieces 10 --planner tamp-htn --encoding htn --seed 1 \
 		--record build/episode.html --log build/episode-log.json
-	$(BIN)/tamp render -o build/scene.png
 
 test: $(STAMP)
 	$(BIN)/ruff check tamp tests bench
@@ -48,6 +54,9 @@ bench: $(STAMP)
 	$(BIN)/python bench/aries_suite.py
 	$(BIN)/python bench/compare.py
 	$(BIN)/python bench/chapter6.py
+	$(BIN)/python bench/evaluate_10pieces.py
+	$(BIN)/python bench/motion.py
+	$(BIN)/python bench/perception.py
 
 # JupyterLab on notebooks/, served on localhost only (installs the notebooks extra first).
 # Extra options go in LAB_ARGS, e.g. `make notebooks LAB_ARGS="--no-browser --allow-root"`.
