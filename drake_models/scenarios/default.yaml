@@ -1,7 +1,7 @@
 # All ten pieces in two rows in front of the camera, inside the part of the table the
 # picker reaches with a top-down grasp (x 0.55..0.90, y -0.30..0.55; drake_models/README.md).
 # `tamp view` and `tamp render` use this scenario when none is given.
-time_step: 0.001
+time_step: 0.004
 pieces:
   - {shape: cross, x: 0.70, y: -0.20, yaw_deg: 10.0}
   - {shape: circular_sector, x: 0.70, y: -0.05, yaw_deg: 200.0}

@@ -1,49 +1,63 @@
-"""The picker's parallel gripper: a force-limited servo per finger, and which piece it holds.
+"""The picker's parallel gripper: a speed- and force-limited servo per finger, and which
+piece it holds.
 
 Each finger is a PD-controlled actuator in the plant (implicit, so stiff contact at a 4 ms
-step stays stable). ``close`` servos both fingers towards ``-CLOSE_OVERTRAVEL``, a point
-beyond closed, through a soft spring (``FINGER_KP``) and a heavy damper (``FINGER_KD``): the
-fingers approach at about 0.15 m/s, stop on the piece and then squeeze it with
-FINGER_KP * (opening + CLOSE_OVERTRAVEL), 6.1 N (the 23 mm trapezoid) to 7.3 N (the 46 mm
-star8) per finger, whatever the piece's width. With the pads' friction of 1.0 that holds
-twelve times the piece's weight, and the pressure patches of the hydroelastic pads resist
-the piece turning about the squeeze axis. The fingers move independently, so a piece
-gripped off its squeeze centre is pushed across the table until both pads touch it (as by a
-real parallel gripper).
+step stays stable) whose set-point ramps at ``FINGER_SPEED`` (the URDF's 0.1 m/s) to the
+commanded opening. ``close`` ramps towards fully closed: the fingers meet the piece at
+0.1 m/s, the ramp runs on, and the servo's force (``FINGER_KP`` times the lag) saturates at
+the finger's effort limit, ``GRIP_FORCE`` = 10 N from gripper.urdf: the grip is the same
+for every piece, whatever its width. With the pads' friction of 1.0 that holds forty times
+a piece's weight, and the pressure patches of the hydroelastic pads resist the piece turning
+about the squeeze axis. A coupler constraint keeps the fingers symmetric about the TCP (one
+mechanism, as in a real parallel gripper): a piece gripped off its squeeze centre is pushed
+across the table until both pads touch it, and a held piece cannot slide along the squeeze
+axis (two independent force-limited fingers would carry it sideways at the first jerk).
 
-``held_piece`` asks the contact results: a piece is held when both finger pads touch it.
+``ContactWatch.held`` asks the contact results: a piece is held when both pads touch it.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any
 
 import numpy as np
 from pydrake.multibody.plant import ContactResults, MultibodyPlant
 from pydrake.multibody.tree import BodyIndex, ModelInstanceIndex, PdControllerGains
 from pydrake.systems.framework import Context, DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource
+from pydrake.systems.primitives import ConstantVectorSource, TrajectorySource
+from pydrake.trajectories import PiecewisePolynomial
 
 from tamp.sim.controllers import vec
 
 FINGERS = ("gripper_left", "gripper_right")
 FINGER_BODIES = ("gripper_left_finger", "gripper_right_finger")
-FINGER_KP = 100.0
-"""N/m: the finger servo's spring."""
-FINGER_KD = 40.0
-"""N s/m: its damper (overdamped: the 30 g finger settles in FINGER_KD / FINGER_KP s)."""
-CLOSE_OVERTRAVEL = 0.05
-"""m: a closing finger aims this far beyond closed, so it keeps squeezing on contact."""
+FINGER_SPEED = 0.1
+"""m/s of the set-point ramp."""
+FINGER_KP = 2000.0
+"""N/m: the servo's spring (5 mm of lag already saturates it)."""
+FINGER_KD = 20.0
+"""N s/m: its damper (the 30 g finger is overdamped)."""
+GRIP_FORCE = 10.0
+"""N per finger: the effort limit of the finger actuators in gripper.urdf."""
+CLOSED = 0.0
 OPEN_MAX = 0.045
-"""m: the fingers' upper joint limit."""
+"""m: the fingers' joint limits."""
 
 
 def set_finger_gains(plant: MultibodyPlant, gripper: ModelInstanceIndex) -> None:
-    """Make both finger actuators PD-controlled (call before the plant is finalised)."""
+    """Make both finger actuators PD-controlled and couple the fingers (call before the
+    plant is finalised)."""
     for name in FINGERS:
         actuator = plant.GetJointActuatorByName(f"{name}_m", gripper)
         actuator.set_controller_gains(PdControllerGains(p=FINGER_KP, d=FINGER_KD))
+    left, right = (plant.GetJointByName(name, gripper) for name in FINGERS)
+    plant.AddCouplerConstraint(left, right, gear_ratio=1.0, offset=0.0)
+
+
+def _ramp(t0: float, q0: float, q1: float) -> PiecewisePolynomial:
+    duration = max(abs(q1 - q0) / FINGER_SPEED, 1e-3)
+    knots = np.array([[q0, q1], [q0, q1]])
+    return PiecewisePolynomial.FirstOrderHold(vec([t0, t0 + duration]), knots)
 
 
 class GripperController:
@@ -56,24 +70,24 @@ class GripperController:
     ) -> None:  # fmt: skip
         self._plant = plant
         self._gripper = gripper
-        self._source = ConstantVectorSource(self._setpoint(opening))
+        self._source = TrajectorySource(
+            _ramp(0.0, opening, opening), output_derivative_order=1,
+            zero_derivatives_beyond_limits=True,
+        )  # fmt: skip
         builder.AddSystem(self._source)
         self._source.set_name("gripper_setpoint")
-        zero = builder.AddSystem(ConstantVectorSource(vec(np.zeros(len(FINGERS)))))
+        zero = ConstantVectorSource(vec(np.zeros(len(FINGERS))))
+        builder.AddSystem(zero)
         zero.set_name("gripper_feed_forward")
         builder.Connect(self._source.get_output_port(), plant.get_desired_state_input_port(gripper))
         builder.Connect(zero.get_output_port(), plant.get_actuation_input_port(gripper))
         self.target = opening
 
-    @staticmethod
-    def _setpoint(opening: float) -> Any:
-        return vec([opening, opening, 0.0, 0.0])
-
     def command(self, root_context: Context, opening: float) -> None:
-        """Servo both fingers to ``opening`` (m from the centre line; negative: beyond
-        closed, i.e. squeeze)."""
-        context = self._source.GetMyMutableContextFromRoot(root_context)
-        self._source.get_mutable_source_value(context).set_value(self._setpoint(opening))
+        """Ramp both fingers from where they are to ``opening`` (m from the centre line)."""
+        plant_context = self._plant.GetMyContextFromRoot(root_context)
+        start = self.opening(plant_context)
+        self._source.UpdateTrajectory(_ramp(root_context.get_time(), start, opening))
         self.target = opening
 
     def opening(self, plant_context: Context) -> float:

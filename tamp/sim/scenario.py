@@ -3,7 +3,7 @@
 A scenario file names the simulation step, the pieces on the table (or an instance JSON
 whose ``truth`` places them), the camera and the Meshcat viewer::
 
-    time_step: 0.001
+    time_step: 0.004
     pieces:
       - {shape: star5, x: 0.80, y: -0.20, yaw_deg: 12.0}
       - {shape: cross, x: 0.95, y: 0.10, name: d2}
@@ -92,7 +92,9 @@ class MeshcatConfig:
 
 @dataclass(frozen=True)
 class Scenario:
-    time_step: float = 0.001
+    time_step: float = 0.004
+    """s: the simulation step (tamp.sim.simulation; 4 ms keeps a grasp stable and the
+    simulation faster than real time, bench/results/sim.md)."""
     pieces: tuple[PiecePose, ...] = ()
     camera: CameraParams = field(default_factory=CameraParams)
     visualise: bool = True

@@ -42,7 +42,7 @@ from tamp.errors import TampError
 from tamp.sim import station as st
 from tamp.sim.controllers import ArmController, ArmModel, Control, Reference, arm_gains, vec
 from tamp.sim.controllers import set_pd_gains as set_arm_gains
-from tamp.sim.gripper import CLOSE_OVERTRAVEL, ContactWatch, GripperController, set_finger_gains
+from tamp.sim.gripper import CLOSED, ContactWatch, GripperController, set_finger_gains
 from tamp.sim.insertion import Insertion, judge
 from tamp.sim.recording import PUBLISH_PERIOD, Recorder, ReplayFile
 from tamp.sim.render import CameraImages
@@ -308,8 +308,8 @@ class SimStation:
         controller.command(Reference.hold(self.arm_positions(arm), controller.model, self.time))
 
     def close_gripper(self, duration: float = CLOSE_TIME) -> GripResult:
-        """Close the fingers (force-limited, tamp.sim.gripper) and wait ``duration`` s."""
-        self._gripper.command(self.context, -CLOSE_OVERTRAVEL)
+        """Close the fingers (speed and force limited, tamp.sim.gripper); wait ``duration``."""
+        self._gripper.command(self.context, CLOSED)
         self.advance(duration)
         return GripResult(self.gripper_opening(), self.held_piece())
 
