@@ -282,8 +282,8 @@ def report(
         f"| {len(ratios)} | {stats(ratios, 1, 4)} | {sum(x <= 1.1 for x in ratios)} |",
         "",
         "Methods: "
-        + ", ".join(f"{m} {n}" for m, n in sorted(methods.items(), key=lambda kv: -kv[1])),
-        f"; smallest clearance of any motion {1000 * min((r.clearance for r in ok), default=0):.1f} mm"
+        + ", ".join(f"{m} {n}" for m, n in sorted(methods.items(), key=lambda kv: -kv[1]))
+        + f"; smallest clearance of any motion {1000 * min((r.clearance for r in ok), default=0):.1f} mm"
         " (grasps and insertions come close on purpose).",
         "",
     ]

@@ -12,7 +12,7 @@ from types import ModuleType
 
 import pytest
 
-RERUN = 2
+RERUN = 1
 
 
 def load_bench(repo: Path) -> ModuleType:
