@@ -33,6 +33,13 @@ def _distance(text: str) -> float:
     return value
 
 
+def _seconds(text: str) -> float:
+    value = _number(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be at least 0 seconds, got {text!r}")
+    return value
+
+
 def add_parsers(sub: SubParsers) -> None:
     p = sub.add_parser(
         "perceive",
@@ -74,6 +81,36 @@ def add_parsers(sub: SubParsers) -> None:
     )  # fmt: skip
     p.set_defaults(run=run_perceive)
 
+    m = sub.add_parser(
+        "motion",
+        help="plan one piece's grasp-and-insert motions and show them in Meshcat",
+        description="Plan the eleven arm motions that take one piece of a scenario (YAML, or "
+        "an instance JSON whose truth places the pieces; default: the ten-piece scenario) "
+        "from the table into a cavity (IK, collision-free paths, time-optimal retiming), "
+        "print each with how it was found, and animate them in Meshcat on localhost.",
+    )
+    m.add_argument("scenario", nargs="?", type=Path, default=None, help="scenario YAML or JSON")
+    m.add_argument(
+        "--piece", default=None, metavar="LABEL",
+        help="the piece to move (default: the scenario's first)",
+    )  # fmt: skip
+    m.add_argument(
+        "--cavity", default=None, metavar="SHAPE",
+        help="the cavity to insert it into (default: the piece's own shape)",
+    )  # fmt: skip
+    m.add_argument(
+        "--html", type=Path, default=None,
+        help="also write the animation as a self-contained HTML file",
+    )  # fmt: skip
+    m.add_argument(
+        "--port", type=int_in(1, 65535), default=None, help="port (default: first free from 7000)"
+    )
+    m.add_argument(
+        "--duration", type=_seconds, default=None,
+        help="keep serving S seconds after planning (default: until Ctrl-C)",
+    )  # fmt: skip
+    m.set_defaults(run=run_motion)
+
 
 def run_perceive(args: argparse.Namespace) -> int:
     from tamp.domain.shapes import SHAPE_IDS
@@ -100,4 +137,42 @@ def run_perceive(args: argparse.Namespace) -> int:
         print(path)
     total = sum(report.timings.values())
     print(f"wrote {len(report.files)} files to {args.output} ({total * 1000:.0f} ms of pipeline)")
+    return EXIT_OK
+
+
+def run_motion(args: argparse.Namespace) -> int:
+    from tamp.domain.shapes import SHAPE_IDS
+    from tamp.motion.cycle import grasp_and_insert
+    from tamp.motion.planner import MotionPlanner
+    from tamp.motion.show import show_motion
+    from tamp.sim.scenario import scenario_from_path
+
+    scenario = scenario_from_path(args.scenario)
+    labels = [p.label for p in scenario.pieces]
+    if not labels:
+        raise TampError("the scenario has no piece to move")
+    label = args.piece if args.piece is not None else labels[0]
+    if label not in labels:
+        raise TampError(f"--piece: no piece {label!r} in the scenario (one of {', '.join(labels)})")
+    if args.cavity is not None and args.cavity not in SHAPE_IDS:
+        raise TampError(f"--cavity: unknown shape {args.cavity!r} (one of {', '.join(SHAPE_IDS)})")
+    planner = MotionPlanner(scenario)
+    state = planner.initial_state()
+    cycle = grasp_and_insert(planner, state, label, args.cavity)
+    for i, mo in enumerate(cycle.motions, 1):
+        print(
+            f"{i:2d} {mo.arm.value:7s} {mo.target.kind.value:12s} {mo.method.value:10s} "
+            f"{mo.duration:5.2f} s (time-optimal {mo.optimal_duration:5.2f} s), "
+            f"{1000 * (mo.ik_time + mo.plan_time):6.1f} ms to plan"
+        )
+    serve = None if args.duration is None else args.duration
+    try:
+        shown = show_motion(cycle.motions, state, scenario, port=args.port, html=args.html,
+                            serve_s=serve)  # fmt: skip
+    except KeyboardInterrupt:  # the normal way to stop serving
+        print("stopped", flush=True)
+        return EXIT_OK
+    print(f"{len(cycle.motions)} motions, {cycle.duration:.2f} s of motion, shown at {shown.url}")
+    if shown.html is not None:
+        print(f"wrote {shown.html}")
     return EXIT_OK
