@@ -4,11 +4,13 @@ default) or by Drake's ``InverseDynamicsController`` (``Control.INVERSE_DYNAMICS
 
 Both need a model of the arm: ``ArmModel`` is a continuous plant of one WAM with its end
 effector lumped into one rigid body (the gripper with its fingers open, or the sphere), the
-same URDF as the station, so the feed-forward is exact up to the fingers' travel and a held
-piece (50 g). Every joint gets the same closed-loop bandwidth ``BANDWIDTH``: with ``m`` the
-joint's diagonal mass-matrix entry at the neutral pose (rotor inertia included),
-kp = m w^2 and kd = 2 zeta m w (``Control.PD``: N m/rad; the inverse-dynamics controller
-takes the acceleration-level w^2 and 2 zeta w).
+same URDF as the station, plus a point mass at the TCP set to what the gripper holds
+(``set_payload``), so the feed-forward is exact up to the fingers' travel. Every joint gets
+the same closed-loop bandwidth ``BANDWIDTH``: with ``m`` the joint's diagonal mass-matrix
+entry at the neutral pose (rotor inertia included), kp = m w^2 (at least
+``MIN_STIFFNESS``) and kd = 2 zeta sqrt(kp m) (``Control.PD``: N m/rad; the
+inverse-dynamics controller takes the acceleration-level w^2 and 2 zeta w, and its own
+copy of the model knows no payload).
 
 Why PD plus feed-forward is the default: the PD actuators are integrated implicitly by the
 SAP solver, so they stay stable at a 4 ms step even on the light wrist (joint 7's mass-matrix
@@ -34,7 +36,12 @@ import numpy as np
 import numpy.typing as npt
 from pydrake.math import RigidTransform
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.multibody.tree import ModelInstanceIndex, MultibodyForces, PdControllerGains
+from pydrake.multibody.tree import (
+    ModelInstanceIndex,
+    MultibodyForces,
+    PdControllerGains,
+    SpatialInertia,
+)
 from pydrake.systems.controllers import InverseDynamicsController
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import TrajectorySource
@@ -49,6 +56,11 @@ ARM_JOINTS = 7
 BANDWIDTH = 30.0
 """rad/s: the closed-loop natural frequency of every arm joint."""
 DAMPING_RATIO = 1.0
+MIN_STIFFNESS = 60.0
+"""N m/rad: the least kp of a PD joint. Equal bandwidth alone leaves the wrist (a 0.01 kg m^2
+joint) at 9 N m/rad, which an unmodelled load of 0.1 N m bends by 10 mrad."""
+TCP_OFFSET = 0.115
+"""m beyond the tool plate: where a held payload sits."""
 KNOT_PERIOD = 0.01
 """s: a reference is resampled at this spacing (cubic Hermite between knots)."""
 GRIPPER_OPEN_FINGERS = (0.035, 0.035)
@@ -82,10 +94,25 @@ class ArmModel:
         plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("wam_base", arm))
         body = plant.AddRigidBody(f"{end_effector}_lumped", arm, _lumped_inertia(end_effector))
         plant.WeldFrames(plant.GetFrameByName("wam_tool_plate", arm), body.body_frame())
+        # A point mass at the TCP whose mass is a parameter: what the gripper holds.
+        self._payload = plant.AddRigidBody(
+            "payload", arm, SpatialInertia.Zero()
+        )
+        plant.WeldFrames(
+            plant.GetFrameByName("wam_tool_plate", arm),
+            self._payload.body_frame(),
+            RigidTransform(vec([0.0, 0.0, TCP_OFFSET])),
+        )
         plant.Finalize()
         self.plant = plant
         self.context = plant.CreateDefaultContext()
         self._forces = MultibodyForces(plant)
+        self.set_payload(0.0)
+
+    def set_payload(self, mass: float) -> None:
+        """The mass (kg) held at the TCP, for the feed-forward of what follows."""
+        self._payload.SetMass(self.context, mass)
+        self.payload = mass
 
     def inverse_dynamics(self, q: Array, v: Array, a: Array) -> Array:
         """Joint torques that give accelerations ``a`` at (q, v) against gravity."""
@@ -128,7 +155,9 @@ def arm_gains(model: ArmModel, q_nominal: Array, control: Control) -> Gains:
     if control is Control.INVERSE_DYNAMICS:
         return Gains((w * w,) * ARM_JOINTS, (2 * z * w,) * ARM_JOINTS)
     m = model.mass_diagonal(q_nominal)
-    return Gains(tuple(float(x) for x in m * w * w), tuple(float(x) for x in m * 2 * z * w))
+    kp = np.maximum(m * w * w, MIN_STIFFNESS)
+    kd = 2 * z * np.sqrt(kp * m)
+    return Gains(tuple(float(x) for x in kp), tuple(float(x) for x in kd))
 
 
 def set_pd_gains(plant: MultibodyPlant, arm: ModelInstanceIndex, gains: Gains) -> None:

@@ -61,7 +61,8 @@ def top_down(x: float, y: float, z: float, yaw: float) -> RigidTransform:
 
 
 class PickerIK:
-    """Picker postures for TCP poses, solved on an arms-only copy of the station."""
+    """Postures for frame poses, solved on an arms-only copy of the station: the picker's
+    TCP (``solve``) or a catcher's cavity (``present``)."""
 
     def __init__(self) -> None:
         scenario = Scenario(camera=CameraParams(enabled=False), visualise=False)
@@ -71,6 +72,36 @@ class PickerIK:
         self.context = plant.CreateDefaultContext()
         self._tcp = plant.GetFrameByName("gripper_tcp", self.station.picker_gripper)
         self._start = plant.GetJointByName("wam_j1", self.station.picker).position_start()
+        self._catcher = plant.GetJointByName("wam_j1", self.station.catcher).position_start()
+
+    def present(self, cavity: str, seed: Any, tries: int = 8) -> np.ndarray:
+        """Catcher joints with cavity ``cavity`` at INSERTION_POINT_W, its normal along
+        INSERTION_NORMAL_W (towards the picker), nearest ``seed``."""
+        plant, i = self.plant, self._catcher
+        frame = plant.GetFrameByName(f"cavity_{cavity}", self.station.catcher_sphere)
+        q0 = plant.GetPositions(self.context).copy()
+        q0[i : i + 7] = seed
+        rng = np.random.default_rng(1)
+        point, normal = vec(st.INSERTION_POINT_W), vec(st.INSERTION_NORMAL_W)
+        for attempt in range(tries):
+            ik = InverseKinematics(plant, self.context, with_joint_limits=True)
+            q = ik.q()
+            ik.AddPositionConstraint(frame, vec([0, 0, 0]), plant.world_frame(), point, point)
+            ik.AddAngleBetweenVectorsConstraint(
+                frame, vec([0, 0, 1]), plant.world_frame(), normal, 0.0, 1e-3
+            )
+            prog = ik.get_mutable_prog()
+            others = [k for k in range(len(q0)) if not i <= k < i + 7]
+            prog.AddBoundingBoxConstraint(vec(q0[others]), vec(q0[others]), q[others])
+            prog.AddQuadraticErrorCost(vec(np.eye(len(q0))), q0, q)
+            guess = q0.copy()
+            if attempt:
+                guess[i : i + 7] += rng.uniform(-0.8, 0.8, 7)
+            prog.SetInitialGuess(q, guess)
+            result = Solve(prog)
+            if result.is_success():
+                return np.asarray(result.GetSolution(q))[i : i + 7]
+        raise TampError(f"no catcher posture presenting cavity {cavity!r}")
 
     def solve(self, X_WT: RigidTransform, seed: Any, tries: int = 8) -> np.ndarray:
         """Picker joints placing the TCP at X_WT (1e-4 m, 1e-3 rad), nearest ``seed``."""

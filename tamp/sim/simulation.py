@@ -38,6 +38,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.trajectories import Trajectory
 
+from tamp.domain.shapes import PIECE_MASS
 from tamp.errors import TampError
 from tamp.sim import station as st
 from tamp.sim.controllers import ArmController, ArmModel, Control, Reference, arm_gains, vec
@@ -286,6 +287,8 @@ class SimStation:
                 f"the {arm}'s trajectory starts {gap:.3f} rad from where the arm is "
                 f"(tolerance {START_TOLERANCE} rad)"
             )
+        if arm == st.PICKER:
+            controller.model.set_payload(PIECE_MASS if self.held_piece() is not None else 0.0)
         reference = Reference.sample(trajectory, controller.model, self.time)
         controller.command(reference)
         settle = self.config.settle if settle is None else settle
@@ -305,6 +308,8 @@ class SimStation:
     def hold(self, arm: str) -> None:
         """Hold the arm where it is."""
         controller = self._parts.controllers[self._arm_name(arm)]
+        if arm == st.PICKER:
+            controller.model.set_payload(PIECE_MASS if self.held_piece() is not None else 0.0)
         controller.command(Reference.hold(self.arm_positions(arm), controller.model, self.time))
 
     def close_gripper(self, duration: float = CLOSE_TIME) -> GripResult:

@@ -12,7 +12,14 @@ from pydrake.trajectories import BsplineTrajectory
 
 from tamp.errors import TampError
 from tamp.sim import station as st
-from tamp.sim.controllers import BANDWIDTH, ArmModel, Control, Reference, arm_gains
+from tamp.sim.controllers import (
+    BANDWIDTH,
+    MIN_STIFFNESS,
+    ArmModel,
+    Control,
+    Reference,
+    arm_gains,
+)
 from tamp.sim.scenario import CameraParams, default_scenario
 from tamp.sim.scripted import joint_move
 from tamp.sim.simulation import SimConfig, SimStation
@@ -81,13 +88,28 @@ def test_reference_feed_forward_is_the_standstill_torque_beyond_the_end() -> Non
     np.testing.assert_allclose(ref.desired(9.0), q0 + MOVE, atol=1e-12)
 
 
-def test_gains_give_every_joint_the_same_bandwidth() -> None:
+def test_gains_give_every_joint_the_same_bandwidth_and_some_stiffness() -> None:
     model = ArmModel("gripper")
     q = np.array(st.NEUTRAL_PICKER)
     gains = arm_gains(model, q, Control.PD)
     m = model.mass_diagonal(q)
-    np.testing.assert_allclose(np.sqrt(np.array(gains.kp) / m), BANDWIDTH)
+    kp, kd = np.array(gains.kp), np.array(gains.kd)
+    np.testing.assert_allclose(kp, np.maximum(m * BANDWIDTH**2, MIN_STIFFNESS))
+    np.testing.assert_allclose(kd, 2 * np.sqrt(kp * m))  # critically damped
+    assert np.sum(kp > MIN_STIFFNESS) >= 4  # the big joints keep the bandwidth
     assert arm_gains(model, q, Control.INVERSE_DYNAMICS).kp == (BANDWIDTH**2,) * 7
+
+
+def test_the_feed_forward_knows_the_payload() -> None:
+    model = ArmModel("gripper")
+    q = np.array([0.4, 1.2, -1.1, 0.4, -0.2, 1.1, -0.7])  # reaching out
+    zero = np.zeros(7)
+    empty = model.inverse_dynamics(q, zero, zero)
+    model.set_payload(0.05)
+    loaded = model.inverse_dynamics(q, zero, zero)
+    model.set_payload(0.0)
+    assert 0.01 < np.max(np.abs(loaded - empty)) < 0.5  # 50 g about 0.2-0.9 m from the axes
+    np.testing.assert_allclose(model.inverse_dynamics(q, zero, zero), empty)
 
 
 def test_inverse_dynamics_controller_tracks_too() -> None:
