@@ -113,7 +113,12 @@ def kernel_of_this_python(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> st
 
 @pytest.mark.timeout(RUN_LIMIT_S)
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=_ids(NOTEBOOKS))
-def test_notebook_runs_in_test_mode(path: Path, kernel_of_this_python: str) -> None:
+def test_notebook_runs_in_test_mode(
+    path: Path, kernel_of_this_python: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # Other tests turn Drake's networking off for the whole session; a notebook serves
+    # Meshcat on localhost and needs nothing else.
+    monkeypatch.setenv("DRAKE_ALLOW_NETWORK", "meshcat")
     nb = nbformat.read(path, as_version=4)
     client = NotebookClient(
         nb,

@@ -11,7 +11,7 @@ from tamp.domain.instance import Instance
 from tamp.encodings.classical import encode_classical
 from tamp.encodings.costs import HEADROOM, INT32_MAX, MAX_COST_SCALE
 from tamp.encodings.scale import cost_scale, plan_cost_bound
-from tamp.errors import EncodingError
+from tamp.errors import InstanceError
 from tamp.planners.runner import solve
 
 
@@ -41,6 +41,9 @@ def test_ten_pieces_at_rho_3000_stay_far_inside_32_bits() -> None:
     assert r.cost is not None and r.cost * scale < INT32_MAX / HEADROOM
 
 
-def test_a_bound_that_cannot_fit_is_refused() -> None:
-    with pytest.raises(EncodingError, match="rho"):
-        cost_scale(ten_pieces(1e9))
+def test_the_contract_keeps_every_rho_it_allows_encodable() -> None:
+    # The contract stops rho at 1e6, where ten pieces still keep two decimals; past it the
+    # instance is refused before any encoding (cost_scale's EncodingError is a second guard).
+    assert cost_scale(ten_pieces(1e6)) >= 100
+    with pytest.raises(InstanceError, match="rho"):
+        ten_pieces(1e9)

@@ -15,6 +15,7 @@ import numpy.typing as npt
 import pytest
 
 from tamp.cli import main
+from tamp.cli.common import EXIT_BAD_INPUT
 from tamp.domain.shapes import get_shape
 from tamp.motion import present as present_ik
 from tamp.sim import poses
@@ -159,10 +160,8 @@ def test_render_command_writes_both_cameras(tmp_path: Path) -> None:
 
 
 def test_render_rejects_unknown_names() -> None:
-    with pytest.raises(SystemExit):
-        main(["render", "--pose", "bogus", "-o", "x.png"])
-    with pytest.raises(SystemExit):
-        main(["render", "--camera", "bogus", "-o", "x.png"])
+    assert main(["render", "--pose", "bogus", "-o", "x.png"]) == EXIT_BAD_INPUT
+    assert main(["render", "--camera", "bogus", "-o", "x.png"]) == EXIT_BAD_INPUT
     scenario = replace(default_scenario(), pieces=())
     with pytest.raises(rd.TampError, match="unknown camera"):
         rd.build_render_station(scenario, "bogus")
