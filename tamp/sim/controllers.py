@@ -95,9 +95,7 @@ class ArmModel:
         body = plant.AddRigidBody(f"{end_effector}_lumped", arm, _lumped_inertia(end_effector))
         plant.WeldFrames(plant.GetFrameByName("wam_tool_plate", arm), body.body_frame())
         # A point mass at the TCP whose mass is a parameter: what the gripper holds.
-        self._payload = plant.AddRigidBody(
-            "payload", arm, SpatialInertia.Zero()
-        )
+        self._payload = plant.AddRigidBody("payload", arm, SpatialInertia.Zero())
         plant.WeldFrames(
             plant.GetFrameByName("wam_tool_plate", arm),
             self._payload.body_frame(),
