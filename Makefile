@@ -57,6 +57,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/evaluate_10pieces.py
 	$(BIN)/python bench/motion.py
 	$(BIN)/python bench/perception.py
+	$(BIN)/python bench/sim.py
 
 # JupyterLab on notebooks/, served on localhost only (installs the notebooks extra first).
 # Extra options go in LAB_ARGS, e.g. `make notebooks LAB_ARGS="--no-browser --allow-root"`.

@@ -4,8 +4,10 @@ held piece by contact, a dropped piece (fault injection), removal, the camera.""
 
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -43,7 +45,9 @@ def sim() -> SimStation:
     return SimStation(default_scenario())
 
 
-def test_a_piece_is_picked_carried_by_friction_and_dropped(sim: SimStation, ik: PickerIK) -> None:
+def test_a_piece_is_picked_carried_by_friction_and_dropped(
+    sim: SimStation, ik: PickerIK, repo: Path
+) -> None:
     label = "triangle"  # the hardest: a vertex against one pad
     assert label in sim.asleep()
     start = sim.piece_pose(label).translation()
@@ -52,6 +56,12 @@ def test_a_piece_is_picked_carried_by_friction_and_dropped(sim: SimStation, ik: 
     assert trial.lifted and trial.dropped
     assert trial.slip < HELD_TOLERANCE and trial.turn_deg < 3.0
     assert trial.success
+    # bench/results/sim.md's first trial is this one (its station had moved its arms first).
+    committed = json.loads((repo / "bench" / "results" / "sim.json").read_text())["trials"][0]
+    assert (committed["seed"], committed["shape"]) == (None, label)
+    assert committed["success"] is True and committed["held_after_close"] == label
+    assert trial.slip == pytest.approx(committed["slip"], abs=3e-4)
+    assert trial.sim_time == pytest.approx(committed["sim_time"], abs=0.05)
     # Put back within a few mm of where it was, and asleep again once the hand left.
     assert np.linalg.norm(sim.piece_pose(label).translation()[:2] - start[:2]) < 0.01
     assert label in sim.asleep()
