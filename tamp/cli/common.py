@@ -69,7 +69,8 @@ MIN_SECONDS, MAX_SECONDS = 0.1, 7 * 24 * 3600.0
 MAX_SEED = 2**32 - 1  # numpy's seed range
 
 
-def _finite(text: str) -> float:
+def finite(text: str) -> float:
+    """A finite number (argparse type): no nan, inf or overflow."""
     try:
         x = float(text)
     except ValueError:
@@ -90,7 +91,7 @@ def _integer(text: str) -> int:
 
 def seconds(text: str) -> float:
     """A time limit: finite, at least 0.1 s, at most a week."""
-    x = _finite(text)
+    x = finite(text)
     if not MIN_SECONDS <= x <= MAX_SECONDS:
         raise argparse.ArgumentTypeError(
             f"expected seconds in [{MIN_SECONDS:g}, {MAX_SECONDS:g}], got {text!r}"
@@ -126,7 +127,7 @@ def seed(text: str) -> int:
 
 def positive(text: str) -> float:
     """A finite number above 0 (a width, a scale)."""
-    x = _finite(text)
+    x = finite(text)
     if not 0 < x <= 1e6:
         raise argparse.ArgumentTypeError(f"expected a number in (0, 1e6], got {text!r}")
     return x
@@ -134,7 +135,7 @@ def positive(text: str) -> float:
 
 def probability(text: str) -> float:
     """A number in [0, 1] (a rate, a noise std on similarities in [0, 1])."""
-    x = _finite(text)
+    x = finite(text)
     if not 0 <= x <= 1:
         raise argparse.ArgumentTypeError(f"expected a number in [0, 1], got {text!r}")
     return x

@@ -7,34 +7,23 @@ pydrake and OpenCV are imported only when a command runs.
 from __future__ import annotations
 
 import argparse
-import math
 from pathlib import Path
 
-from tamp.cli.common import EXIT_OK, SubParsers, int_in, seed
+from tamp.cli.common import EXIT_OK, SubParsers, finite, int_in, seed
 from tamp.errors import TampError
 
 PERCEIVE_VIEWS = ("table", "show", "cavity")  # tamp.perception.perceive.VIEWS, without cv2
 
 
-def _number(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
-    return value
-
-
 def _distance(text: str) -> float:
-    value = _number(text)
+    value = finite(text)
     if not 0.3 <= value <= 1.0:
         raise argparse.ArgumentTypeError(f"must be a distance in 0.3..1.0 m, got {text!r}")
     return value
 
 
 def _seconds(text: str) -> float:
-    value = _number(text)
+    value = finite(text)
     if value < 0:
         raise argparse.ArgumentTypeError(f"must be at least 0 seconds, got {text!r}")
     return value
@@ -72,7 +61,7 @@ def add_parsers(sub: SubParsers) -> None:
         help="with --view show: metres from the camera to the held piece (default 0.6)",
     )  # fmt: skip
     p.add_argument(
-        "--yaw", type=_number, default=0.0,
+        "--yaw", type=finite, default=0.0,
         help="with --view show: the held piece's rotation in degrees (default 0)",
     )  # fmt: skip
     p.add_argument(
