@@ -173,3 +173,21 @@ def shapes_of_colour(colour: str) -> tuple[Shape, ...]:
     if colour not in COLOUR_RGB:
         raise KeyError(f"unknown colour {colour!r}; valid colours: {', '.join(COLOURS)}")
     return tuple(s for s in SHAPES if s.colour == colour)
+
+
+def squeeze_angle(shape_id: str) -> float:
+    """Direction (rad in (-pi, pi], piece frame) across which the outline is narrowest: a
+    parallel gripper closes along it. The narrowest width of a convex hull is across one of
+    its edges, so the normal of that edge."""
+    from shapely.geometry import MultiPoint  # only grasping needs it; keeps imports light
+
+    hull = MultiPoint([tuple(p) for p in get_shape(shape_id).polygon()]).convex_hull
+    pts = np.asarray(hull.exterior.coords)[:-1]
+    best, angle = math.inf, 0.0
+    for i in range(len(pts)):
+        edge = pts[(i + 1) % len(pts)] - pts[i]
+        normal = np.array([-edge[1], edge[0]]) / np.linalg.norm(edge)
+        width = float(np.ptp(pts @ normal))
+        if width < best - 1e-12:
+            best, angle = width, math.atan2(normal[1], normal[0])
+    return angle

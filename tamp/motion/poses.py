@@ -31,8 +31,8 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 from pydrake.math import RigidTransform, RotationMatrix
-from shapely.geometry import MultiPoint
 
+from tamp.domain import shapes
 from tamp.domain.shapes import PIECE_HEIGHT, get_shape
 from tamp.motion.ik import FrameGoal, IkSolver
 from tamp.motion.model import JOINT_MARGIN, ArmModel, held_pose_in_tcp
@@ -95,18 +95,9 @@ def cache_constants() -> dict[str, Any]:
 
 
 def squeeze_angle(shape_id: str) -> float:
-    """Direction (rad, in the piece frame) across which the outline is narrowest: the fingers
-    close along it. From the convex hull: the narrowest width is across one of its edges."""
-    hull = MultiPoint([tuple(p) for p in get_shape(shape_id).polygon()]).convex_hull
-    pts = np.asarray(hull.exterior.coords)[:-1]
-    best, angle = math.inf, 0.0
-    for i in range(len(pts)):
-        edge = pts[(i + 1) % len(pts)] - pts[i]
-        normal = np.array([-edge[1], edge[0]]) / np.linalg.norm(edge)
-        width = float(np.ptp(pts @ normal))
-        if width < best - 1e-12:
-            best, angle = width, math.atan2(normal[1], normal[0])
-    return angle % math.pi
+    """Direction (rad in [0, pi), piece frame) across which the outline is narrowest: the
+    fingers close along it (``tamp.domain.shapes.squeeze_angle``, folded to half a turn)."""
+    return shapes.squeeze_angle(shape_id) % math.pi
 
 
 def symmetry_period(shape_id: str | None) -> float:

@@ -19,10 +19,9 @@ from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 from pydrake.multibody.inverse_kinematics import InverseKinematics
 from pydrake.solvers import Solve
 from pydrake.trajectories import PiecewisePolynomial
-from shapely.geometry import MultiPoint
 
 from tamp.domain.scene import TABLE_TOP_Z
-from tamp.domain.shapes import PIECE_HEIGHT, get_shape
+from tamp.domain.shapes import PIECE_HEIGHT, squeeze_angle
 from tamp.errors import TampError
 from tamp.sim import station as st
 from tamp.sim.controllers import vec
@@ -32,21 +31,6 @@ GRASP_Z = TABLE_TOP_Z + PIECE_HEIGHT / 2 + st.PIECE_CLEARANCE
 """TCP height of a grasp: the centroid of a piece resting on the table."""
 JOINT_SPEED = 0.6
 """rad/s: the mean speed of the largest joint change in ``joint_move``."""
-
-
-def squeeze_angle(shape: str) -> float:
-    """Direction (rad, piece frame) across which the convex hull of the outline is
-    narrowest (the normal of one of its edges)."""
-    hull = MultiPoint([tuple(p) for p in get_shape(shape).polygon()]).convex_hull
-    pts = np.asarray(hull.exterior.coords)[:-1]
-    best, angle = math.inf, 0.0
-    for i in range(len(pts)):
-        edge = pts[(i + 1) % len(pts)] - pts[i]
-        normal = np.array([-edge[1], edge[0]]) / np.linalg.norm(edge)
-        width = float(np.ptp(pts @ normal))
-        if width < best - 1e-12:
-            best, angle = width, math.atan2(normal[1], normal[0])
-    return angle
 
 
 def grasp_yaw(shape: str, piece_yaw: float) -> float:
