@@ -18,6 +18,6 @@ def cache(tmp_path_factory: pytest.TempPathFactory) -> Path:
 @pytest.fixture(scope="module", autouse=True)
 def offline(cache: Path) -> Iterator[None]:
     with pytest.MonkeyPatch.context() as mp:
-        for k, v in offline_environment(cache).items():
+        for k, v in offline_environment(cache, allow="meshcat").items():
             mp.setenv(k, v)
         yield
