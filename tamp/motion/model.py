@@ -42,6 +42,7 @@ from pydrake.multibody.tree import (
     BodyIndex,
     FixedOffsetFrame,
     Frame,
+    JacobianWrtVariable,
     ModelInstanceIndex,
     RigidBody,
     SpatialInertia,
@@ -504,6 +505,25 @@ class ArmModel:
         self.plant.SetPositions(self._fk_context, vec(q))
         frame = self.tcp if self.tcp is not None else self.link7.body_frame()
         return frame.CalcPoseInWorld(self._fk_context)
+
+    def nudged(self, q: Array, offset_T: Iterable[float], steps: int = 3) -> Array:
+        """``q`` moved so that the TCP shifts by ``offset_T`` (metres, in its own frame) and
+        keeps its orientation: Gauss-Newton steps on the TCP's spatial Jacobian (for shifts of
+        millimetres, where a full IK solve would be a thousand times the work)."""
+        frame = self.tcp if self.tcp is not None else self.link7.body_frame()
+        X0 = self.tcp_pose(q)
+        p_goal = X0.translation() + X0.rotation().multiply(vec(np.asarray(list(offset_T))))
+        out = np.array(q, float)
+        for _ in range(steps):
+            X = self.tcp_pose(out)
+            turn = X0.rotation().multiply(X.rotation().inverse()).ToAngleAxis()
+            error = np.concatenate([turn.axis() * turn.angle(), p_goal - X.translation()])
+            J = self.plant.CalcJacobianSpatialVelocity(
+                self._fk_context, JacobianWrtVariable.kQDot, frame, vec(np.zeros(3)),
+                self.plant.world_frame(), self.plant.world_frame(),
+            )  # fmt: skip
+            out = out + np.linalg.lstsq(J, error, rcond=None)[0]
+        return out
 
     def within_limits(self, q: Array, margin: float = 0.0) -> bool:
         return bool(np.all(q >= self.lower + margin) and np.all(q <= self.upper - margin))

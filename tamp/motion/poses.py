@@ -100,6 +100,20 @@ def squeeze_angle(shape_id: str) -> float:
     return shapes.squeeze_angle(shape_id) % math.pi
 
 
+def squeezed_offset(shape_id: str, yaw_deg: float) -> float:
+    """Where the fingers leave the piece's centroid along the TCP's y axis (m), the axis the
+    fingers close along, for a piece held at ``yaw_deg`` (``HeldPiece``). The fingers are
+    coupled about the TCP, so they push the piece until its outline spans them symmetrically:
+    its extent along y ends centred on the TCP, whatever the table estimate said. For a shape
+    symmetric across the squeeze axis that leaves the centroid on the TCP; for a triangle it
+    is a third of the height off it."""
+    psi = math.radians(yaw_deg)
+    pts = np.asarray(get_shape(shape_id).polygon(), float)
+    # X_TP = Rz(psi) Rx(pi): the piece's (u, v) is (u, -v) before the turn about z.
+    y = math.sin(psi) * pts[:, 0] - math.cos(psi) * pts[:, 1]
+    return -float(y.max() + y.min()) / 2
+
+
 def symmetry_period(shape_id: str | None) -> float:
     """Rotation (rad) that maps the outline onto itself (2 pi for no symmetry)."""
     return 2 * math.pi if shape_id is None else 2 * math.pi / get_shape(shape_id).symmetry

@@ -51,6 +51,7 @@ from tamp.errors import TampError
 from tamp.motion.cache import DEFAULT_CACHE_DIR
 from tamp.motion.model import held_pose_in_tcp
 from tamp.motion.planner import MotionConfig, MotionPlanner
+from tamp.motion.poses import squeezed_offset
 from tamp.motion.types import (
     Arm,
     HeldPiece,
@@ -66,7 +67,7 @@ from tamp.perception.geometry import PinholeCamera
 from tamp.perception.observation import PerceivedBlob, TableView, resting_point, show_outcome
 from tamp.perception.pipeline import Pipeline
 from tamp.sim import station as st
-from tamp.sim.insertion import judge
+from tamp.sim.insertion import Insertion, InsertionStatus, judge
 from tamp.sim.recording import start_meshcat
 from tamp.sim.scenario import CameraParams, PiecePose, Scenario
 from tamp.sim.simulation import SimConfig, SimStation
@@ -86,6 +87,12 @@ SERVO_ROUNDS = 3
 SERVO_TOLERANCE = 5e-4
 """rad: the joint error the world leaves at a grasp or an insertion."""
 SERVO_TIME = 0.3
+SEARCH_STEP = 0.0005
+SEARCH_REACH = 0.003
+"""m: the insertion search's step along the pads and how far it feels either way (the
+smallest cavity forgives 0.6 mm, so a 0.5 mm step cannot step over the fit)."""
+SEARCH_MOVE_TIME = 0.15
+SEARCH_SETTLE = 0.05
 RELOCATE_DISTANCE = 0.2
 """m: a blob seen again this far from where it was is still taken for the same blob when its
 colour leaves no other candidate (a dropped piece)."""
@@ -144,6 +151,7 @@ class DrakeStats:
     motion_failures: int = 0
     grasp_failures: int = 0
     insert_failures: int = 0
+    search_steps: int = 0
     actions: int = 0
 
     def as_dict(self) -> dict[str, float]:
@@ -218,6 +226,7 @@ class DrakeWorld:
         self._shows: list[PerceivedBlob] = []
         self._offsets: list[np.ndarray] = []
         self._instance: Instance | None = None
+        self._bias = np.zeros(7)
         self._closed = False
 
     # --- lifecycle ---------------------------------------------------------------------------
@@ -402,9 +411,9 @@ class DrakeWorld:
             return Outcome(False, message=f"cannot insert {blob}: not held")
         self._held = self._aligned(self._grasp or self._held, shape)
         self._move(Arm.PICKER, Target.pre_insert(shape))
-        self._move(Arm.PICKER, Target.insert(shape))
+        motion = self._move(Arm.PICKER, Target.insert(shape))
+        verdict = self._search(label, shape, np.asarray(motion.goal))
         true_shape = self.sim.shape_of(label)
-        verdict = judge(true_shape, self.sim.piece_pose(label), shape, self.sim.cavity_pose(shape))
         if verdict.fits:
             self.sim.release_into(shape)
             self._held = self._held_blob = None
@@ -419,6 +428,37 @@ class DrakeWorld:
             f"{1000 * verdict.offset:.1f} mm, turned {verdict.angle_deg:.1f} deg)"
         )
         return Outcome(False, message=detail, pose_error=true_shape == shape)
+
+    def _search(self, label: str, shape: str, goal: np.ndarray) -> Insertion:
+        """Push the piece at the cavity, and where it does not go in, feel along the pads (the
+        one direction in which the fingers do not fix the piece, and along which it slips
+        about 1.5 mm in the moves after the last show, measured) as a compliant wrist would:
+        small shifts of the TCP, alternately either side and growing, until the piece drops
+        in (what ``judge`` decides, as the sinking piece would tell a real wrist) or the
+        search reaches SEARCH_REACH. Stops at once when the piece is not at the cavity at all
+        or faces it wrongly: those are no matter of millimetres."""
+        model = self.motion.models[Arm.PICKER]
+        true_shape = self.sim.shape_of(label)
+        for k, shift in enumerate(search_shifts()):
+            if k:
+                self._step(Arm.PICKER, model.nudged(goal, (shift, 0.0, 0.0)))
+                self.stats.search_steps += 1
+            verdict = judge(
+                true_shape, self.sim.piece_pose(label), shape, self.sim.cavity_pose(shape)
+            )
+            if verdict.status is not InsertionStatus.MISALIGNED:
+                return verdict
+        return verdict
+
+    def _step(self, arm: Arm, q: np.ndarray) -> None:
+        """A short smooth move to ``q`` (with the bias the last servo needed)."""
+        q_now = self.sim.arm_positions(arm.value)
+        move = PiecewisePolynomial.CubicHermite(
+            np.array([0.0, SEARCH_MOVE_TIME]),
+            np.column_stack([q_now, q + self._bias]),
+            np.zeros((len(q), 2)),
+        )
+        self.sim.follow(arm.value, move, settle=SEARCH_SETTLE)
 
     # --- helpers -----------------------------------------------------------------------------
 
@@ -436,16 +476,21 @@ class DrakeWorld:
             if score is not None:
                 mean, var = cyclic_fuse(mean, var, score.rotation_deg, 1.0, period)
         if not math.isfinite(var):
-            return replace(held, shape=shape)
+            return self._placed(held, shape)
         turn = mean if mean <= period / 2 else mean - period
-        # Where the shows saw the piece's centroid across the approach axis, in the TCP frame
-        # (the fingers centre a piece only along their travel). Along the axis the plan's
-        # depth is kept: correcting it was measured to move the piece off the cavity.
-        centre = np.mean(self._offsets, axis=0) if self._offsets else np.asarray(held.offset)
-        offset = (float(centre[0]), float(centre[1]), held.offset[2])
-        return replace(
-            held, shape=shape, yaw_deg=held.yaw_deg - SHOW_CORRECTION * turn, offset=offset
-        )
+        return self._placed(replace(held, yaw_deg=held.yaw_deg - SHOW_CORRECTION * turn), shape)
+
+    def _placed(self, held: HeldPiece, shape: str) -> HeldPiece:
+        """Where ``held`` sits in the fingers as ``shape``: across the fingers where they
+        centred it (``squeezed_offset``: exact, the coupled fingers put it there), along the
+        pads and the approach axis where the shows saw its centroid. The shows' estimate
+        across the fingers is not used: the fingers' shading biases it by up to 4 mm there
+        (measured), while along the pads it is within 0.2 mm."""
+        across = squeezed_offset(shape, held.yaw_deg)
+        if not self._offsets:
+            return replace(held, shape=shape, offset=(held.offset[0], across, held.offset[2]))
+        seen = np.mean(self._offsets, axis=0)
+        return replace(held, shape=shape, offset=(float(seen[0]), across, float(seen[2])))
 
     def _state(self) -> MotionState:
         pieces = []
@@ -474,24 +519,26 @@ class DrakeWorld:
             self.stats.motions += 1
         self.sim.follow(arm.value, motion.trajectory)
         if target.kind in _FINE_KINDS:
-            self._servo(arm, np.asarray(motion.goal))
+            self._bias = self._servo(arm, np.asarray(motion.goal))
         return motion
 
-    def _servo(self, arm: Arm, goal: np.ndarray) -> None:
+    def _servo(self, arm: Arm, goal: np.ndarray, command: np.ndarray | None = None) -> np.ndarray:
         """Take out the joint controller's steady-state error under load (the arm sags a few
         milliradians with a piece in the hand): command the goal plus the error it leaves,
-        from the joint encoders, as a short straight move."""
-        command = goal.copy()
+        from the joint encoders, as a short straight move. Returns the command's bias over
+        the goal (the same load needs the same bias a few millimetres away)."""
+        command = goal.copy() if command is None else command
         for _ in range(SERVO_ROUNDS):
             error = goal - self.sim.arm_positions(arm.value)
             if float(np.max(np.abs(error))) < SERVO_TOLERANCE:
-                return
+                break
             command = command + error
             q_now = self.sim.arm_positions(arm.value)
             move = PiecewisePolynomial.FirstOrderHold(
                 np.array([0.0, SERVO_TIME]), np.column_stack([q_now, command])
             )
             self.sim.follow(arm.value, move)
+        return command - goal
 
     def _frames(self) -> list[Frame]:
         t0 = time.perf_counter()
@@ -529,6 +576,12 @@ class DrakeWorld:
             info.width(), info.height(), info.focal_x(), info.focal_y(),
             info.center_x() - 0.5, info.center_y() - 0.5, X_WC,
         )  # fmt: skip
+
+
+def search_shifts() -> list[float]:
+    """0, +s, -s, +2s, -2s, ... up to SEARCH_REACH (m along the TCP's x, the pads)."""
+    n = round(SEARCH_REACH / SEARCH_STEP)
+    return [0.0, *(sign * k * SEARCH_STEP for k in range(1, n + 1) for sign in (1, -1))]
 
 
 def _assign(blobs: Sequence[PerceivedBlob], known: dict[str, _Tracked]) -> dict[str, PerceivedBlob]:
