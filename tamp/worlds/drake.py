@@ -557,7 +557,9 @@ class DrakeWorld:
 
     def _relocate(self, blob: str) -> None:
         """After a missed grasp: find the blob again (it may have been knocked or dropped),
-        so the next pick aims where it lies now. The executive's belief is not told."""
+        so the next pick aims where it lies now. The picker first goes back to neutral: over
+        the table it hides the piece from the camera. The executive's belief is not told."""
+        self._move(Arm.PICKER, Target.neutral())
         view = self._look()
         found = _assign(view.blobs, {k: t for k, t in self._blobs.items()})
         if blob in found:

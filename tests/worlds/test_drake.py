@@ -26,13 +26,6 @@ def test_the_layout_is_seeded_and_the_kit_has_its_size() -> None:
     assert len(kit) == 3 and sorted(p.shape for p in layout) == sorted(kit)
 
 
-@pytest.mark.xfail(
-    reason="open, not every run: the hexagon has reached its cavity 4.9 mm off the cavity's axis (tolerance "
-    "2.6 mm) although the motion layer planned it 0.1 mm off, the picker is on its goal to "
-    "5e-4 rad and the show measures the in-hand offset to 0.1 mm: the planning model and "
-    "the simulated station disagree on where the cavity or the held piece is",
-    strict=False,
-)
 def test_a_one_piece_episode_from_pixels_to_an_inserted_piece(tmp_path: Path) -> None:
     replay = tmp_path / "replay.html"
     with DrakeWorld(DrakeConfig(pieces=1, seed=ONE_PIECE_SEED, record=replay)) as world:
