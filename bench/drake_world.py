@@ -16,8 +16,11 @@ from __future__ import annotations
 import argparse
 import json
 import platform
+import statistics
 import time
 from pathlib import Path
+
+from tqdm import tqdm
 
 from tamp.executive.loop import ExecutiveConfig, run_episode
 from tamp.worlds.drake import DrakeConfig, DrakeWorld
@@ -50,7 +53,19 @@ def one(pieces: int, seed: int, timeout_s: float) -> dict[str, object]:
         "motion_s": w.motion_s,
         "perception_s": w.perception_s + w.render_s,
         "motion_failures": w.motion_failures,
+        "search_steps": w.search_steps,
+        "sim_cpu_s": sim.cpu_time,
     }
+
+
+def _median(rows: list[dict[str, object]], key: str) -> float:
+    values = []
+    for r in rows:
+        if key == "sim_rtf_cpu":
+            values.append(float(r["sim_time_s"]) / max(1e-9, float(r["sim_cpu_s"])))  # type: ignore[arg-type]
+        else:
+            values.append(float(r[key]))  # type: ignore[arg-type]
+    return statistics.median(values)
 
 
 def report(rows: list[dict[str, object]], args: argparse.Namespace, load: str) -> str:
@@ -68,7 +83,12 @@ def report(rows: list[dict[str, object]], args: argparse.Namespace, load: str) -
         f"Machine: {platform.machine()}, {load}. Planner tamp-htn (htn encoding), "
         f"{args.pieces} pieces per episode, seeds {args.seed}..{args.seed + args.episodes - 1}.",
         "",
-        f"**{ok} of {len(rows)} episodes succeeded.**",
+        f"**{ok} of {len(rows)} episodes succeeded.** Medians over the episodes: "
+        f"{_median(rows, 'wall_s'):.0f} s wall ({_median(rows, 'cpu_s'):.0f} s CPU) per episode, "
+        f"{_median(rows, 'sim_time_s'):.0f} s simulated, the simulation alone at "
+        f"{_median(rows, 'rtf'):.2f}x real time (simulated time over its wall time; "
+        f"{_median(rows, 'sim_rtf_cpu'):.2f}x over its CPU time); "
+        f"{_median(rows, 'search_steps'):.0f} insertion search steps per episode.",
         "",
         head,
         "|" + "---|" * 14,
@@ -98,9 +118,10 @@ def main() -> None:
     ap.add_argument("-o", "--output", type=Path, default=Path("bench/results/drake-world.md"))
     args = ap.parse_args()
     rows = []
-    for seed in range(args.seed, args.seed + args.episodes):
+    seeds = range(args.seed, args.seed + args.episodes)
+    for seed in tqdm(seeds, desc="episodes", unit="episode"):
         rows.append(one(args.pieces, seed, args.timeout))
-        print(json.dumps(rows[-1]), flush=True)
+        tqdm.write(json.dumps(rows[-1]))
     with open("/proc/loadavg") as f:
         load = f"load average {f.read().split()[0]} at the end"
     args.output.parent.mkdir(parents=True, exist_ok=True)
