@@ -4,23 +4,25 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo demo-drake test test-slow lint bench domains models render view clean notebooks notebooks-html
+.PHONY: demo demo-abstract test test-slow lint bench domains models render view clean notebooks notebooks-html
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install -q -e ".[dev]"
 	touch $(STAMP)
 
-# The ten-piece episode in the abstract world, then the Drake scene as the Kinect sees it.
+# The main job: the ten-piece kit on the two simulated WAMs (tamp-htn on the htn encoding, seed
+# 0), headless, with a progress bar; writes the replay build/episode.html (open it in a browser)
+# and the event log build/episode-log.json.
 demo: $(STAMP)
+	$(BIN)/tamp run --world drake
+
+# The same kind of episode in the abstract world (no physics: seconds instead of minutes), then
+# the Drake scene as the Kinect sees it.
+demo-abstract: $(STAMP)
 	$(BIN)/tamp run --world abstract --pieces 10 --planner tamp-htn --encoding htn --seed 1 \
 		--log build/demo-episode.json
 	$(BIN)/tamp render -o build/scene.png
-
-# The same kit on the simulated arms (work in progress: slow, and insertions still miss).
-demo-drake: $(STAMP)
-	$(BIN)/tamp run --world drake --pieces 10 --planner tamp-htn --encoding htn --seed 1 \
-		--record build/episode.html --log build/episode-log.json
 
 test: $(STAMP)
 	$(BIN)/ruff check tamp tests bench
@@ -58,6 +60,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/motion.py
 	$(BIN)/python bench/perception.py
 	$(BIN)/python bench/sim.py
+	$(BIN)/python bench/drake_world.py --episodes 10 --pieces 10 --seed 0
 
 # JupyterLab on notebooks/, served on localhost only (installs the notebooks extra first).
 # Extra options go in LAB_ARGS, e.g. `make notebooks LAB_ARGS="--no-browser --allow-root"`.
