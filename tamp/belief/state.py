@@ -19,11 +19,27 @@ import math
 from collections.abc import Iterable
 from dataclasses import dataclass, replace
 from functools import cached_property, lru_cache
+from typing import assert_never
 
 import numpy as np
 
 from tamp import belief as bq
-from tamp.domain.actions import DomainAction
+from tamp.domain.actions import (
+    NEUTRAL,
+    OVERSPHERE,
+    OVERTABLE,
+    SHOW,
+    Action,
+    AssumePose,
+    Insert,
+    ObserveTable,
+    Pick,
+    Pose,
+    ReceiveFeedback,
+    Robot,
+    ShowBlob,
+    cavity,
+)
 from tamp.domain.instance import Init, Instance, Pair, Truth
 from tamp.domain.observations import Outcome, Point, TableObservation
 from tamp.domain.scene import TABLE_REGION, TABLE_TOP_Z
@@ -86,8 +102,8 @@ class BeliefState:
     centroids: tuple[tuple[str, Point], ...]
     m: int
     rotation_obs: tuple[float, ...]
-    picker: str
-    catcher: str
+    picker: Pose
+    catcher: Pose
     holding: str | None
     committed: tuple[Pair, ...]
     confirmed: tuple[Pair, ...]
@@ -239,58 +255,59 @@ class BeliefState:
 
     # ------------------------------------------------------------------ preconditions
 
-    def check(self, action: DomainAction) -> str | None:
+    def check(self, action: Action) -> str | None:
         """Why the action's precondition (docs/domain.md section 4) fails now, or None."""
         p = self.base.params
-        name, args = action.name, action.args
-        arms_neutral = self.picker == "neutral" and self.catcher == "neutral"
-        if name == "assume_pose":
-            robot, pose = args
-            now = self.picker if robot == "picker" else self.catcher
-            return f"{robot} is already at {pose}" if now == pose else None
-        if name == "observe_table":
-            if not arms_neutral:
-                return "observe_table needs both arms neutral"
-            picks = sum(self.on_table(b.id) for b in self.base.blobs)
-            top = bq.k_max(p, picks)
-            return "the table level is at its maximum" if self.k >= top else None
-        if name == "pick":
-            (blob,) = args
-            if not arms_neutral:
-                return "pick needs both arms neutral"
-            if self.holding is not None:
-                return f"the hand holds {self.holding}"
-            if not self.on_table(blob):
-                return f"{blob} is not on the table"
-            if self.eps_xyz > p.eps_max:
-                return f"eps_xyz = {self.eps_xyz:.3g} > eps_max after {self.k} observations"
-            return None
-        if name == "show_blob":
-            (blob,) = args
-            if self.picker != "show" or self.catcher != "neutral":
-                return "show_blob needs the picker at show and the catcher neutral"
-            if self.holding != blob:
-                return f"{blob} is not held"
-            return "the rotation level is at its maximum" if self.m >= bq.m_max(p) else None
-        if name == "receive_feedback":
-            blob, shape = args
-            if self.picker != "show" or self.holding != blob:
-                return f"receive_feedback needs {blob} held at show"
-            if any(b == blob for b, _ in self.committed):
-                return f"{blob} is already committed"
-            if blob in self.never_ask and not self.feedback_forced(blob):
-                return f"asking about {blob} is pointless (a forced failure said so)"
-            any_guess = p.feedback_guess == "any"
-            ok = self.probability(blob, shape) > 0.0 if any_guess else self.is_ml(blob, shape)
-            return None if ok else f"{shape} is no longer a possible guess for {blob}"
-        if name == "insert":
-            return self._check_insert(*args)
-        return f"unknown action {action}"
+        arms_neutral = self.picker == NEUTRAL and self.catcher == NEUTRAL
+        match action:
+            case AssumePose(robot=robot, pose=pose):
+                now = self.picker if robot is Robot.PICKER else self.catcher
+                return f"{robot} is already at {pose}" if now == pose else None
+            case ObserveTable():
+                if not arms_neutral:
+                    return "observe_table needs both arms neutral"
+                picks = sum(self.on_table(b.id) for b in self.base.blobs)
+                top = bq.k_max(p, picks)
+                return "the table level is at its maximum" if self.k >= top else None
+            case Pick(blob=blob):
+                if not arms_neutral:
+                    return "pick needs both arms neutral"
+                if self.holding is not None:
+                    return f"the hand holds {self.holding}"
+                if not self.on_table(blob):
+                    return f"{blob} is not on the table"
+                if self.eps_xyz > p.eps_max:
+                    return f"eps_xyz = {self.eps_xyz:.3g} > eps_max after {self.k} observations"
+                return None
+            case ShowBlob(blob=blob):
+                if self.picker != SHOW or self.catcher != NEUTRAL:
+                    return "show_blob needs the picker at show and the catcher neutral"
+                if self.holding != blob:
+                    return f"{blob} is not held"
+                return "the rotation level is at its maximum" if self.m >= bq.m_max(p) else None
+            case ReceiveFeedback(blob=blob, shape=shape):
+                return self._check_feedback(blob, shape)
+            case Insert(blob=blob, shape=shape):
+                return self._check_insert(blob, shape)
+            case _:
+                assert_never(action)
+
+    def _check_feedback(self, blob: str, shape: str) -> str | None:
+        p = self.base.params
+        if self.picker != SHOW or self.holding != blob:
+            return f"receive_feedback needs {blob} held at show"
+        if any(b == blob for b, _ in self.committed):
+            return f"{blob} is already committed"
+        if blob in self.never_ask and not self.feedback_forced(blob):
+            return f"asking about {blob} is pointless (a forced failure said so)"
+        any_guess = p.feedback_guess == "any"
+        ok = self.probability(blob, shape) > 0.0 if any_guess else self.is_ml(blob, shape)
+        return None if ok else f"{shape} is no longer a possible guess for {blob}"
 
     def _check_insert(self, blob: str, shape: str) -> str | None:
         p = self.base.params
-        if self.picker != "neutral" or self.catcher != f"cavity:{shape}":
-            return f"insert needs the picker neutral and the catcher at cavity:{shape}"
+        if self.picker != NEUTRAL or self.catcher != cavity(shape):
+            return f"insert needs the picker neutral and the catcher at {cavity(shape)}"
         if self.holding != blob:
             return f"{blob} is not held"
         if self.eps_rot > p.eps_max:
@@ -303,56 +320,57 @@ class BeliefState:
             return f"S[{blob}][{shape}] = {self.s_value(blob, shape):.3f} <= b_min, unconfirmed"
         return None
 
-    def cost(self, action: DomainAction) -> float:
+    def cost(self, action: Action) -> float:
         """The action's cost by the spec's formulas, in the belief before its effect."""
         p = self.base.params
-        name = action.name
-        if name == "assume_pose":
-            return bq.COST_ASSUME_POSE
-        if name == "observe_table":
-            return bq.cost_observe_table(self.k, p)
-        if name == "pick":
-            return bq.cost_pick(self.k, p)
-        if name == "show_blob":
-            return bq.cost_show_blob(self.m, p)
-        if name == "receive_feedback":
-            return bq.cost_receive_feedback(self.eta(action.args[0]), p)
-        if name == "insert":
-            return bq.cost_insert(self.eta(action.args[0]))
-        raise TampError(f"no cost for unknown action {action}")
+        match action:
+            case AssumePose():
+                return bq.COST_ASSUME_POSE
+            case ObserveTable():
+                return bq.cost_observe_table(self.k, p)
+            case Pick():
+                return bq.cost_pick(self.k, p)
+            case ShowBlob():
+                return bq.cost_show_blob(self.m, p)
+            case ReceiveFeedback(blob=blob):
+                return bq.cost_receive_feedback(self.eta(blob), p)
+            case Insert(blob=blob):
+                return bq.cost_insert(self.eta(blob))
+            case _:
+                assert_never(action)
 
     # ------------------------------------------------------------------ updates
 
-    def apply(self, action: DomainAction, outcome: Outcome) -> BeliefState:
+    def apply(self, action: Action, outcome: Outcome) -> BeliefState:
         """The belief after ``action`` had ``outcome``."""
-        name, args = action.name, action.args
-        if name == "assume_pose":
-            robot, pose = args
-            if robot == "picker":
+        match action:
+            case AssumePose(robot=Robot.PICKER, pose=pose):
                 return replace(self, picker=pose)
-            return replace(self, catcher=pose)
-        if name == "observe_table":
-            if outcome.table is None:
-                raise TampError("observe_table came back without an observation")
-            return self.with_table_observation(outcome.table)
-        if name == "pick":
-            if not outcome.success:  # the piece stays where it was; the picker moved over it
-                return replace(self, picker="overtable")
-            return replace(self, picker="overtable", holding=args[0], m=0, rotation_obs=())
-        if name == "show_blob":
-            return self.with_show(args[0], outcome)
-        if name == "receive_feedback":
-            if outcome.answer is None:
-                raise TampError("receive_feedback came back without an answer")
-            pair = (args[0], outcome.answer)  # the user's real answer is what counts
-            return replace(
-                self, committed=(*self.committed, pair), confirmed=(*self.confirmed, pair)
-            )
-        if name == "insert":
-            if not outcome.success and outcome.pose_error:
-                return self.with_pose_miss()
-            return self.with_insert(args[0], args[1], outcome.success)
-        raise TampError(f"cannot apply unknown action {action}")
+            case AssumePose(pose=pose):
+                return replace(self, catcher=pose)
+            case ObserveTable():
+                if outcome.table is None:
+                    raise TampError("observe_table came back without an observation")
+                return self.with_table_observation(outcome.table)
+            case Pick(blob=blob):
+                if not outcome.success:  # the piece stays where it was; the picker moved over it
+                    return replace(self, picker=OVERTABLE)
+                return replace(self, picker=OVERTABLE, holding=blob, m=0, rotation_obs=())
+            case ShowBlob(blob=blob):
+                return self.with_show(blob, outcome)
+            case ReceiveFeedback(blob=blob):
+                if outcome.answer is None:
+                    raise TampError("receive_feedback came back without an answer")
+                pair = (blob, outcome.answer)  # the user's real answer is what counts
+                return replace(
+                    self, committed=(*self.committed, pair), confirmed=(*self.confirmed, pair)
+                )
+            case Insert(blob=blob, shape=shape):
+                if not outcome.success and outcome.pose_error:
+                    return self.with_pose_miss()
+                return self.with_insert(blob, shape, outcome.success)
+            case _:
+                assert_never(action)
 
     def with_table_observation(self, obs: TableObservation) -> BeliefState:
         p = self.base.params
@@ -385,7 +403,7 @@ class BeliefState:
     def with_pose_miss(self) -> BeliefState:
         """The piece met its cavity off pose: the shape stands, the rotation belief does not
         (the piece shifted in the hand), so the held piece must be shown again."""
-        return replace(self, picker="oversphere", m=0, rotation_obs=())
+        return replace(self, picker=OVERSPHERE, m=0, rotation_obs=())
 
     def with_insert(self, blob: str, shape: str, fitted: bool) -> BeliefState:
         committed = tuple(pair for pair in self.committed if pair[0] != blob)
@@ -395,7 +413,7 @@ class BeliefState:
                 self,
                 inserted=(*self.inserted, (blob, shape)),
                 holding=None,
-                picker="oversphere",
+                picker=OVERSPHERE,
                 m=0,
                 rotation_obs=(),
                 committed=committed,
@@ -406,7 +424,7 @@ class BeliefState:
         return replace(
             self,
             excluded=(*self.excluded, (blob, shape)),
-            picker="oversphere",
+            picker=OVERSPHERE,
             committed=committed,
             confirmed=confirmed,
         )

@@ -27,7 +27,7 @@ from tamp.bench.suite import DOMAIN, Point, Suite, SuiteError
 from tamp.domain.instance import dumps, loads
 from tamp.errors import TampError
 from tamp.io import InputError, OutputError, check_writable, load_json, write_atomic
-from tamp.planners.isolation import Isolation, Task, execute, result_from_json
+from tamp.planners.isolation import Isolation, Task, execute
 from tamp.planners.registry import Encoding, get_planner
 from tamp.planners.results import PlanResult, Status
 
@@ -178,7 +178,7 @@ def run_job(job: Job) -> dict[str, Any]:
 
 def record_of(job: Job, out: Mapping[str, Any]) -> dict[str, Any]:
     """The record of ``job`` from what ``worker.execute`` returned."""
-    return make_record(job, result_from_json(out["result"]), out["isolation"], out.get("host"))
+    return make_record(job, PlanResult.from_json(out["result"]), out["isolation"], out.get("host"))
 
 
 def make_record(
@@ -202,7 +202,7 @@ def make_record(
         "engine_status": result.engine_status,
         "cost_blind": result.cost_blind,
         "message": result.message,
-        "plan": list(result.plan),
+        "plan": result.to_json()["plan"],
         "isolation": isolation,
         "host": host or socket.gethostname(),
         "finished_at": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),

@@ -21,15 +21,15 @@ import numpy as np
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import maximum_bipartite_matching
 
+from tamp.domain.actions import NEUTRAL, PICKER_POSES, Pose
 from tamp.domain.bounds import MAX_LEVEL, MIN_SIMILARITY, RANGES, levels_error, range_error
 from tamp.domain.params import Params
 from tamp.domain.shapes import COLOURS, SHAPES
-from tamp.errors import InstanceError
+from tamp.errors import InstanceError, TampError
 from tamp.io import InputError, load_json, parse_json, write_atomic
 
 # The contract fixes the shapes and their colours (docs/domain.md section 1).
 SHAPE_COLOURS: Mapping[str, str] = MappingProxyType({s.id: s.colour for s in SHAPES})
-PICKER_POSES = ("neutral", "show", "overtable", "oversphere")
 # Ids become PDDL object names, so they must be plain identifiers that cannot clash.
 _ID_RE = re.compile(r"^[a-z][a-z0-9_]*$")
 _RESERVED = frozenset(
@@ -61,8 +61,8 @@ class Init:
 
     table_observations: int = 0
     rotation_observations: int = 0
-    picker: str = "neutral"
-    catcher: str = "neutral"
+    picker: Pose = NEUTRAL
+    catcher: Pose = NEUTRAL
     holding: str | None = None
     committed: tuple[Pair, ...] = ()
     confirmed: tuple[Pair, ...] = ()
@@ -143,6 +143,8 @@ class Instance:
             "params": asdict(self.params),
             "init": {
                 **{k: v for k, v in asdict(self.init).items() if v != () or k in _ALWAYS},
+                "picker": str(self.init.picker),
+                "catcher": str(self.init.catcher),
                 "committed": [list(p) for p in self.init.committed],
                 "confirmed": [list(p) for p in self.init.confirmed],
             },
@@ -311,6 +313,17 @@ def _blobs(x: Any, where: str) -> tuple[str, ...]:
     return tuple(_str(b, f"{where}[{i}]") for i, b in enumerate(_list(x, where)))
 
 
+def _pose(x: Any, where: str) -> Pose:
+    text = _str(x, where)
+    try:
+        return Pose.parse(text)
+    except TampError:
+        if where == "init.picker":
+            known = ", ".join(map(str, PICKER_POSES))
+            raise InstanceError(where, f"must be one of {known}, got {text!r}") from None
+        raise InstanceError(where, f"must be 'neutral' or 'cavity:<shape>', got {text!r}") from None
+
+
 def _init(x: Any) -> Init:
     obj = _mapping(x, "init")
     _no_unknown(obj, {f.name for f in fields(Init)}, "init.")
@@ -324,8 +337,8 @@ def _init(x: Any) -> Init:
             obj.get("rotation_observations", d.rotation_observations),
             "init.rotation_observations",
         ),
-        picker=_str(obj.get("picker", d.picker), "init.picker"),
-        catcher=_str(obj.get("catcher", d.catcher), "init.catcher"),
+        picker=_pose(obj.get("picker", str(d.picker)), "init.picker"),
+        catcher=_pose(obj.get("catcher", str(d.catcher)), "init.catcher"),
         holding=None if holding is None else _str(holding, "init.holding"),
         committed=_pairs(obj.get("committed", []), "init.committed"),
         confirmed=_pairs(obj.get("confirmed", []), "init.confirmed"),
@@ -501,15 +514,19 @@ def _validate_init(inst: Instance) -> None:
             raise InstanceError(
                 f"init.{key}", f"must be at most {MAX_LEVEL}, got {getattr(init, key)}"
             )
+    for arm in ("picker", "catcher"):
+        if not isinstance(getattr(init, arm), Pose):
+            raise InstanceError(
+                f"init.{arm}", f"must be a Pose (Pose.parse reads text), got {getattr(init, arm)!r}"
+            )
     if init.picker not in PICKER_POSES:
         raise InstanceError(
-            "init.picker", f"must be one of {', '.join(PICKER_POSES)}, got {init.picker!r}"
+            "init.picker",
+            f"must be one of {', '.join(map(str, PICKER_POSES))}, got {str(init.picker)!r}",
         )
-    if init.catcher != "neutral" and not (
-        init.catcher.startswith("cavity:") and init.catcher[7:] in SHAPE_COLOURS
-    ):
+    if init.catcher != NEUTRAL and init.catcher.cavity not in SHAPE_COLOURS:
         raise InstanceError(
-            "init.catcher", f"must be 'neutral' or 'cavity:<shape>', got {init.catcher!r}"
+            "init.catcher", f"must be 'neutral' or 'cavity:<shape>', got {str(init.catcher)!r}"
         )
     if init.holding is not None and init.holding not in blob_ids:
         raise InstanceError("init.holding", f"unknown blob {init.holding!r}")

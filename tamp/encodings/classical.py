@@ -35,6 +35,7 @@ from unified_planning.model.types import Type
 from unified_planning.shortcuts import BoolType, IntType, RealType, UserType
 
 from tamp.belief import levels
+from tamp.domain.actions import PICKER_POSE_NAMES, Pose
 from tamp.domain.instance import Instance
 from tamp.encodings.contexts import BeliefGraph, belief_graph
 from tamp.encodings.costs import CostMode, CostWriter
@@ -42,13 +43,18 @@ from tamp.encodings.scale import cost_scale
 from tamp.encodings.split import split_costs
 
 PICKER_TARGETS = ("neutral", "show")
-PICKER_POSES = ("neutral", "show", "overtable", "oversphere")
+PICKER_POSES = PICKER_POSE_NAMES  # as PDDL objects, named as the poses
 TYPES = ("robot", "pose", "blob", "shape", "klevel", "mlevel", "context", "step")
 
 
 def cavity(shape: str) -> str:
     """The PDDL object of the catcher pose that turns ``shape``'s cavity to the picker."""
     return f"cavity_{shape}"
+
+
+def pose_object(pose: Pose) -> str:
+    """The PDDL object of a pose (``cavity:star5`` is ``cavity_star5``)."""
+    return pose.name if pose.cavity is None else cavity(pose.cavity)
 
 
 @dataclass(frozen=True)
@@ -191,9 +197,9 @@ def _cavity_shapes(inst: Instance) -> list[str]:
     """The shapes with a catcher pose: those still to insert, and the one the catcher
     may be turned to already (a mid-episode start after that piece went in)."""
     shapes = [s.id for s in inst.shapes]
-    start = inst.init.catcher
-    if start.startswith("cavity:") and start.removeprefix("cavity:") not in shapes:
-        shapes.append(start.removeprefix("cavity:"))
+    start = inst.init.catcher.cavity
+    if start is not None and start not in shapes:
+        shapes.append(start)
     return shapes
 
 
@@ -271,9 +277,8 @@ def _static_facts(d: _Declared) -> None:
 def _initial_state(d: _Declared) -> None:
     """Where the arms, levels, blobs and contexts are now, and the goal."""
     f, o, st = d.f, d.o, d.inst.init
-    d.init(f["robot_at"](o["picker"], o[st.picker]))
-    catcher = "neutral" if st.catcher == "neutral" else cavity(st.catcher.removeprefix("cavity:"))
-    d.init(f["robot_at"](o["catcher"], o[catcher]))
+    d.init(f["robot_at"](o["picker"], o[pose_object(st.picker)]))
+    d.init(f["robot_at"](o["catcher"], o[pose_object(st.catcher)]))
     d.init(f["k_at"](o[f"k{d.lv.k0}"]))
     d.init(f["m_at"](o[f"m{d.lv.m0}"]))
     for b in d.inst.blobs:

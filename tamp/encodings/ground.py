@@ -9,7 +9,19 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from tamp.domain.actions import DomainAction
+from tamp.domain.actions import (
+    Action,
+    AssumePose,
+    Insert,
+    ObserveTable,
+    Pick,
+    Pose,
+    ReceiveFeedback,
+    Robot,
+    ShowBlob,
+    cavity,
+)
+from tamp.errors import TampError
 
 
 @dataclass(frozen=True)
@@ -29,21 +41,25 @@ class GroundAction:
         return cls(name.strip(), tuple(a.strip() for a in inner.split(",") if a.strip()))
 
 
-def _pose(obj: str) -> str:
-    return f"cavity:{obj[len('cavity_') :]}" if obj.startswith("cavity_") else obj
+def _pose(obj: str) -> Pose:
+    """The pose a PDDL pose object stands for (``cavity_star5`` is ``cavity:star5``)."""
+    return cavity(obj.removeprefix("cavity_")) if obj.startswith("cavity_") else Pose.parse(obj)
 
 
-def to_domain(action: GroundAction) -> DomainAction:
+def to_domain(action: GroundAction) -> Action:
     """Drop the bookkeeping parameters of an encoded action."""
-    n, a = action.name, action.args
-    if n == "assume_pose":
-        return DomainAction(n, (a[0], _pose(a[2])))
-    if n == "observe_table":
-        return DomainAction(n)
-    if n in ("pick", "show_blob"):
-        return DomainAction(n, (a[0],))
-    if n == "receive_feedback":
-        return DomainAction(n, (a[0], a[1]))
-    if n in ("insert", "insert_committed"):
-        return DomainAction("insert", (a[0], a[1]))
-    raise ValueError(f"not an action of the shape-sorter domain: {action}")
+    a = action.args
+    match action.name:
+        case "assume_pose":
+            return AssumePose(Robot(a[0]), _pose(a[2]))
+        case "observe_table":
+            return ObserveTable()
+        case "pick":
+            return Pick(a[0])
+        case "show_blob":
+            return ShowBlob(a[0])
+        case "receive_feedback":
+            return ReceiveFeedback(a[0], a[1])
+        case "insert" | "insert_committed":
+            return Insert(a[0], a[1])
+    raise TampError(f"not an action of the shape-sorter domain: {action}")

@@ -1,12 +1,18 @@
-"""The event log of an episode: what was planned, done, observed and why it replanned."""
+"""The event log of an episode: what was planned, done, observed and why it replanned.
+
+Events hold typed values (domain actions); ``Episode.to_json`` writes them as JSON, each
+action in its printed form.
+"""
 
 from __future__ import annotations
 
 import json
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, fields
 from enum import StrEnum
 from pathlib import Path
 from typing import Any
+
+from tamp.domain.actions import Action
 
 
 class ReplanReason(StrEnum):
@@ -27,7 +33,7 @@ class PlanEvent:
     encoding: str
     status: str
     cost: float | None
-    actions: tuple[str, ...]
+    actions: tuple[Action, ...]
     wall_time_s: float
     engine_time_s: float | None
     message: str
@@ -38,7 +44,7 @@ class PlanEvent:
 @dataclass(frozen=True)
 class ActionEvent:
     step: int
-    action: str
+    action: Action
     cost: float
     kind: str = field(default="action", init=False)
 
@@ -54,7 +60,7 @@ class ObservationEvent:
 @dataclass(frozen=True)
 class OutcomeEvent:
     step: int
-    action: str
+    action: Action
     success: bool
     expected: str
     actual: str
@@ -124,9 +130,22 @@ class Episode:
     events: tuple[Event, ...] = field(default_factory=tuple)
 
     def to_json(self) -> dict[str, Any]:
-        return {"summary": asdict(self.summary), "events": [asdict(e) for e in self.events]}
+        return {"summary": asdict(self.summary), "events": [event_json(e) for e in self.events]}
 
     def write(self, path: str | Path) -> None:
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(json.dumps(self.to_json(), indent=1) + "\n")
+
+
+def event_json(event: Event) -> dict[str, Any]:
+    """One event as JSON-ready data, its actions in their printed form."""
+    out: dict[str, Any] = {}
+    for f in fields(event):
+        value = getattr(event, f.name)
+        if f.name == "actions":
+            value = [str(a) for a in value]
+        elif f.name == "action":
+            value = str(value)
+        out[f.name] = value
+    return out

@@ -29,11 +29,19 @@ import time
 from collections import Counter
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Any, Literal, assert_never
 
 from tamp import belief as bq
 from tamp.belief.state import BeliefState
-from tamp.domain.actions import DomainAction, parse_action
+from tamp.domain.actions import (
+    Action,
+    AssumePose,
+    Insert,
+    ObserveTable,
+    Pick,
+    ReceiveFeedback,
+    ShowBlob,
+)
 from tamp.domain.instance import Instance
 from tamp.domain.observations import Outcome
 from tamp.domain.shapes import get_shape
@@ -185,15 +193,14 @@ def _plan_event(index: int, r: PlanResult, instance: dict[str, Any] | None) -> P
 
 def _execute_plan(
     belief: BeliefState,
-    plan: tuple[str, ...],
+    plan: tuple[Action, ...],
     world: World,
     t: _Tally,
     forced: ForcedFailures = "thesis",
 ) -> tuple[BeliefState, ReplanEvent | None]:
     """Execute a plan until it ends or something calls for a replan."""
     planned = belief  # the belief the plan was made from
-    for text in plan:
-        action = parse_action(text)
+    for action in plan:
         why = belief.check(action)
         if why is None and forced == "rise":
             why = _entropy_rose(action, belief, planned)
@@ -211,14 +218,14 @@ def _execute_plan(
         t.steps += 1
         cost = belief.cost(action)
         t.cost += cost
-        t.events.append(ActionEvent(t.steps, str(action), cost))
-        rotation = belief.rotation_estimate(action.args[1]) if action.name == "insert" else None
+        t.events.append(ActionEvent(t.steps, action, cost))
+        rotation = belief.rotation_estimate(action.shape) if isinstance(action, Insert) else None
         outcome = world.execute(action)
         after = belief.apply(action, outcome)
         _count(action, outcome, belief, rotation, t)
         _observe(action, outcome, after, t)
         replan = _compare(action, outcome, t)
-        if action.name == "receive_feedback":
+        if isinstance(action, ReceiveFeedback):
             try:
                 after.planning_instance  # noqa: B018 - validates the new commitment
             except InstanceError as e:  # contradicts what failed insertions proved
@@ -233,42 +240,44 @@ def _execute_plan(
     return belief, ReplanEvent(t.steps, ReplanReason.PLAN_EXHAUSTED, "pieces remain")
 
 
-def _direct(action: DomainAction, belief: BeliefState) -> bool:
+def _direct(action: Action, belief: BeliefState) -> bool:
     """An insertion the user was not asked about (its pair is not committed)."""
-    return action.name == "insert" and tuple(action.args) not in belief.committed
+    return isinstance(action, Insert) and (action.blob, action.shape) not in belief.committed
 
 
-def _forced_failure(action: DomainAction, belief: BeliefState) -> tuple[str, BeliefState] | None:
+def _forced_failure(action: Action, belief: BeliefState) -> tuple[str, BeliefState] | None:
     """The thesis's forced failure of ``action`` on the live belief: (why, the lesson)."""
-    if action.name not in ("insert", "receive_feedback"):
+    if not isinstance(action, Insert | ReceiveFeedback):
         return None
-    blob = action.args[0]
+    blob = action.blob
     threshold = bq.decision_threshold(belief.base.params)
     eta = belief.eta(blob)
     if _direct(action, belief) and eta >= threshold:
         why = f"eta({blob}) = {eta:.3f} >= {threshold:.3f}: ask before inserting"
         return why, belief.learn(must_ask=blob)
-    if action.name == "receive_feedback" and eta < threshold and not belief.feedback_forced(blob):
+    if isinstance(action, ReceiveFeedback) and eta < threshold and not belief.feedback_forced(blob):
         why = f"eta({blob}) = {eta:.3f} < {threshold:.3f}: asking is pointless, insert"
         return why, belief.learn(never_ask=blob)
     return None
 
 
-def _decision(action: DomainAction, belief: BeliefState, t: _Tally) -> None:
+def _decision(action: Action, belief: BeliefState, t: _Tally) -> None:
     """Count an identity decision and whether eq. 4.22 on the live belief agrees with it."""
-    if action.name != "receive_feedback" and not _direct(action, belief):
+    asked = isinstance(action, ReceiveFeedback)
+    if not (asked or _direct(action, belief)):
         return
-    blob = action.args[0]
+    assert isinstance(action, Insert | ReceiveFeedback)
+    blob = action.blob
     eta = belief.eta(blob)
     ask = eta >= bq.decision_threshold(belief.base.params) or belief.feedback_forced(blob)
     t.decisions += 1
-    t.as_predicted += ask == (action.name == "receive_feedback")
+    t.as_predicted += ask == asked
 
 
-def _entropy_rose(action: DomainAction, now: BeliefState, planned: BeliefState) -> str | None:
-    if action.name != "insert":
+def _entropy_rose(action: Action, now: BeliefState, planned: BeliefState) -> str | None:
+    if not isinstance(action, Insert):
         return None
-    blob, shape = action.args
+    blob, shape = action.blob, action.shape
     if (blob, shape) in now.committed:
         return None
     threshold = bq.decision_threshold(now.base.params)
@@ -279,40 +288,43 @@ def _entropy_rose(action: DomainAction, now: BeliefState, planned: BeliefState) 
 
 
 def _count(
-    action: DomainAction,
+    action: Action,
     outcome: Outcome,
     before: BeliefState,
     rotation: tuple[float, float] | None,
     t: _Tally,
 ) -> None:
-    name = action.name
     truth = before.base.truth
-    if name == "observe_table":
-        t.table += 1
-    elif name == "show_blob":
-        t.shows += 1
-    elif name == "pick" and not outcome.success:
-        t.grasp_failures += 1
-    elif name == "receive_feedback":
-        t.questions += 1
-        if truth is not None and outcome.answer != truth.shape_of(action.args[0]):
-            t.wrong_answers += 1  # a diagnostic only: the executive never acts on truth
-    elif name == "insert":
-        t.insert_attempts += 1
-        t.pose_risk += 1.0 - (1.0 - before.eps_rot) * (1.0 - before.eps_xyz)
-        if not outcome.success:
-            t.insert_failures += 1
-            t.pose_failures += outcome.pose_error
-        elif truth is not None and rotation is not None:
-            blob, shape = action.args
-            real = next(b.rotation_deg for b in truth.blobs if b.blob == blob)
-            error = bq.angular_difference(rotation[0], real, get_shape(shape).period_deg)
-            if abs(error) > before.base.params.alpha_deg:
-                t.rotation_misses += 1  # the spec's insert ignores it; eps_rot bounds its rate
+    match action:
+        case ObserveTable():
+            t.table += 1
+        case ShowBlob():
+            t.shows += 1
+        case Pick():
+            t.grasp_failures += not outcome.success
+        case ReceiveFeedback(blob=blob):
+            t.questions += 1
+            if truth is not None and outcome.answer != truth.shape_of(blob):
+                t.wrong_answers += 1  # a diagnostic only: the executive never acts on truth
+        case Insert(blob=blob, shape=shape):
+            t.insert_attempts += 1
+            t.pose_risk += 1.0 - (1.0 - before.eps_rot) * (1.0 - before.eps_xyz)
+            if not outcome.success:
+                t.insert_failures += 1
+                t.pose_failures += outcome.pose_error
+            elif truth is not None and rotation is not None:
+                real = next(b.rotation_deg for b in truth.blobs if b.blob == blob)
+                error = bq.angular_difference(rotation[0], real, get_shape(shape).period_deg)
+                if abs(error) > before.base.params.alpha_deg:
+                    t.rotation_misses += 1  # the spec's insert ignores it; eps_rot bounds it
+        case AssumePose():
+            pass
+        case _:
+            assert_never(action)
 
 
-def _observe(action: DomainAction, outcome: Outcome, after: BeliefState, t: _Tally) -> None:
-    if action.name == "observe_table" and outcome.table is not None:
+def _observe(action: Action, outcome: Outcome, after: BeliefState, t: _Tally) -> None:
+    if isinstance(action, ObserveTable) and outcome.table is not None:
         values: dict[str, Any] = {
             "k": after.k,
             "sigma": math.sqrt(after.position_var),
@@ -320,8 +332,8 @@ def _observe(action: DomainAction, outcome: Outcome, after: BeliefState, t: _Tal
             "centroids": {b: list(c) for b, c in after.centroids},
         }
         t.events.append(ObservationEvent(t.steps, "table", values))
-    elif action.name == "show_blob":
-        blob = action.args[0]
+    elif isinstance(action, ShowBlob):
+        blob = action.blob
         estimate = after.rotation_estimate()
         values = {
             "blob": blob,
@@ -336,30 +348,33 @@ def _observe(action: DomainAction, outcome: Outcome, after: BeliefState, t: _Tal
         t.events.append(ObservationEvent(t.steps, "show", values))
 
 
-def _compare(action: DomainAction, outcome: Outcome, t: _Tally) -> ReplanEvent | None:
+def _compare(action: Action, outcome: Outcome, t: _Tally) -> ReplanEvent | None:
     """The outcome event, and the replan it calls for when it is not what the plan assumed."""
-    name = action.name
     expected, actual, reason = "done", "done", None
-    if name == "pick":
-        expected, actual = "grasp holds", "held" if outcome.success else "missed"
-        reason = None if outcome.success else ReplanReason.GRASP_FAILED
-    elif name == "receive_feedback":
-        expected, actual = action.args[1], str(outcome.answer)
-        reason = None if outcome.answer == action.args[1] else ReplanReason.WRONG_GUESS
-    elif name == "insert":
-        expected, actual = "fits", "fitted" if outcome.success else "does not fit"
-        if outcome.pose_error:
-            actual = "missed the cavity (pose)"
-        reason = None if outcome.success else ReplanReason.INSERT_FAILED
-        if outcome.pose_error:
-            reason = ReplanReason.POSE_MISS
-    elif not outcome.success:
-        actual = outcome.message or "failed"
-        reason = ReplanReason.PRECONDITION
-    if outcome.message and name != "insert":
+    match action:
+        case Pick():
+            expected, actual = "grasp holds", "held" if outcome.success else "missed"
+            reason = None if outcome.success else ReplanReason.GRASP_FAILED
+        case ReceiveFeedback(shape=guess):
+            expected, actual = guess, str(outcome.answer)
+            reason = None if outcome.answer == guess else ReplanReason.WRONG_GUESS
+        case Insert():
+            expected, actual = "fits", "fitted" if outcome.success else "does not fit"
+            if outcome.pose_error:
+                actual = "missed the cavity (pose)"
+            reason = None if outcome.success else ReplanReason.INSERT_FAILED
+            if outcome.pose_error:
+                reason = ReplanReason.POSE_MISS
+        case AssumePose() | ObserveTable() | ShowBlob():
+            if not outcome.success:
+                actual = outcome.message or "failed"
+                reason = ReplanReason.PRECONDITION
+        case _:
+            assert_never(action)
+    if outcome.message and not isinstance(action, Insert):
         actual = f"{actual} ({outcome.message})"
     t.events.append(
-        OutcomeEvent(t.steps, str(action), outcome.success, expected, actual, reason is not None)
+        OutcomeEvent(t.steps, action, outcome.success, expected, actual, reason is not None)
     )
     if reason is None:
         return None

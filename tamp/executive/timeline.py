@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from tamp.domain.actions import Insert, Pick, ReceiveFeedback
 from tamp.executive.events import (
     ActionEvent,
     Episode,
@@ -25,11 +26,11 @@ def format_timeline(episode: Episode) -> str:
                 + (f": {e.message}" if e.message else "")
             )
         elif isinstance(e, ActionEvent):
-            lines.append(f"{e.step:4d}  {e.action:40s} cost {e.cost:8.3f}")
+            lines.append(f"{e.step:4d}  {e.action!s:40s} cost {e.cost:8.3f}")
         elif isinstance(e, ObservationEvent):
             lines.append(f"        {_describe_observation(e)}")
         elif isinstance(e, OutcomeEvent):
-            if e.surprise or e.action.startswith(("pick", "receive_feedback", "insert")):
+            if e.surprise or isinstance(e.action, Pick | ReceiveFeedback | Insert):
                 mark = "!!" if e.surprise else "ok"
                 lines.append(f"        {mark} expected {e.expected}, got {e.actual}")
         elif isinstance(e, ReplanEvent):

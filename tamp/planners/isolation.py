@@ -226,7 +226,7 @@ def solve_in_subprocess(task: Task, cwd: str | None = None) -> PlanResult:
     finally:
         kill_tree(proc.pid)
     try:
-        return result_from_json(json.loads(out))
+        return PlanResult.from_json(json.loads(out))
     except (ValueError, KeyError, TypeError):
         wall = time.perf_counter() - start
         tail = " | ".join(err.strip().splitlines()[-3:]) if err else ""
@@ -247,22 +247,6 @@ def kill_tree(pid: int) -> None:
             p.kill()
     with contextlib.suppress(ProcessLookupError, PermissionError):
         os.killpg(pid, signal.SIGKILL)
-
-
-def result_from_json(d: dict[str, Any]) -> PlanResult:
-    return PlanResult(
-        status=Status(d["status"]),
-        planner=d["planner"],
-        encoding=d["encoding"],
-        plan=tuple(d["plan"]),
-        encoded_plan=tuple(d["encoded_plan"]),
-        cost=d["cost"],
-        wall_time_s=d["wall_time_s"],
-        engine_time_s=d["engine_time_s"],
-        engine_status=d["engine_status"],
-        cost_blind=d["cost_blind"],
-        message=d.get("message", ""),
-    )
 
 
 def failed(task: Task, status: Status, wall: float, message: str) -> PlanResult:

@@ -1,10 +1,18 @@
-"""Typed planning results with a closed set of statuses."""
+"""Typed planning results with a closed set of statuses.
+
+A plan is a tuple of typed domain actions from the runner to the executive; this module
+is the only place it becomes text (``to_json``) and is read back (``from_json``), at the
+edges of processes and files (a worker subprocess, a Dask worker, a run log).
+"""
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from enum import StrEnum
 from typing import Any
+
+from tamp.domain.actions import Action, parse_action
+from tamp.encodings.ground import GroundAction
 
 
 class Status(StrEnum):
@@ -38,8 +46,8 @@ class PlanResult:
     status: Status
     planner: str
     encoding: str
-    plan: tuple[str, ...]
-    encoded_plan: tuple[str, ...]
+    plan: tuple[Action, ...]
+    encoded_plan: tuple[GroundAction, ...]
     cost: float | None
     wall_time_s: float
     engine_time_s: float | None
@@ -48,8 +56,32 @@ class PlanResult:
     message: str = ""
 
     def to_json(self) -> dict[str, Any]:
-        d = asdict(self)
-        d["status"] = self.status.value
-        d["plan"] = list(self.plan)
-        d["encoded_plan"] = list(self.encoded_plan)
-        return d
+        return {
+            "status": self.status.value,
+            "planner": self.planner,
+            "encoding": self.encoding,
+            "plan": [str(a) for a in self.plan],
+            "encoded_plan": [str(a) for a in self.encoded_plan],
+            "cost": self.cost,
+            "wall_time_s": self.wall_time_s,
+            "engine_time_s": self.engine_time_s,
+            "engine_status": self.engine_status,
+            "cost_blind": self.cost_blind,
+            "message": self.message,
+        }
+
+    @classmethod
+    def from_json(cls, d: dict[str, Any]) -> PlanResult:
+        return cls(
+            status=Status(d["status"]),
+            planner=d["planner"],
+            encoding=d["encoding"],
+            plan=tuple(parse_action(a) for a in d["plan"]),
+            encoded_plan=tuple(GroundAction.parse(a) for a in d["encoded_plan"]),
+            cost=d["cost"],
+            wall_time_s=d["wall_time_s"],
+            engine_time_s=d["engine_time_s"],
+            engine_status=d["engine_status"],
+            cost_blind=d["cost_blind"],
+            message=d.get("message", ""),
+        )

@@ -2,10 +2,11 @@
 
 Each solve runs in a child process that leads its own process group, so a planner
 that crashes, hangs or ignores its timeout (tamer, pyperplan) is killed with all its
-subprocesses and never takes the caller down. The child sends back plain action
-names; the parent re-binds them to the real-cost classical problem and replays them
-with UP's ``SequentialPlanValidator``: the status and cost reported are the
-validated ones, and a plan that fails validation is ``invalid-plan``.
+subprocesses and never takes the caller down. The child inherits the instance (a fork:
+nothing is serialised) and sends back plain action names; the parent re-binds them to
+the real-cost classical problem and replays them with UP's ``SequentialPlanValidator``:
+the status and cost reported are the validated ones, a plan that fails validation is
+``invalid-plan``, and the plan comes back as typed domain actions.
 """
 
 from __future__ import annotations
@@ -26,7 +27,8 @@ from unified_planning.model import Problem
 from unified_planning.plans import ActionInstance, SequentialPlan
 from unified_planning.shortcuts import OneshotPlanner, get_environment
 
-from tamp.domain.instance import Instance, dumps, loads
+from tamp.domain.actions import Action
+from tamp.domain.instance import Instance
 from tamp.encodings.classical import encode_classical
 from tamp.encodings.costs import CostMode
 from tamp.encodings.ground import GroundAction, to_domain
@@ -95,7 +97,7 @@ def _solve_here(inst: Instance, spec: PlannerSpec, encoding: str, timeout: float
     return _ChildResult(result.status.name, actions, float(t) if t else None, log)
 
 
-def _child(conn: Connection, text: str, planner: str, encoding: str, timeout: float,
+def _child(conn: Connection, inst: Instance, planner: str, encoding: str, timeout: float,
            memory_mb: int | None, workdir: str, watch: tuple[int, int]) -> None:  # fmt: skip
     os.setsid()  # lead a new process group, so the parent can kill our planner subprocesses
     guard_group(*watch, workdir)  # and die, group and all, with the parent however it ends
@@ -108,7 +110,7 @@ def _child(conn: Connection, text: str, planner: str, encoding: str, timeout: fl
         limit = memory_mb * 1024 * 1024
         resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
     try:
-        out: Any = _solve_here(loads(text), get_planner(planner), encoding, timeout)
+        out: Any = _solve_here(inst, get_planner(planner), encoding, timeout)
     except MemoryError:
         out = _ChildResult("MEMOUT", None, None, "out of memory")
     except BaseException as e:  # anything an engine throws is a crash of that run
@@ -147,7 +149,7 @@ def solve(
     watch = watch_pipe()
     proc = ctx.Process(
         target=_child,
-        args=(send, dumps(inst), planner, encoding, timeout, memory_mb, workdir, watch),
+        args=(send, inst, planner, encoding, timeout, memory_mb, workdir, watch),
     )
     child: _ChildResult | None = None
     try:  # every way out (an answer, the hard limit, Ctrl-C, SIGTERM) kills the group
@@ -189,15 +191,15 @@ def _result(inst: Instance, spec: PlannerSpec, encoding: str, child: _ChildResul
     status = _STATUS.get(child.engine_status, Status.CRASH)
     if status is Status.OPTIMAL and not spec.optimal:
         status = Status.SOLVED  # e.g. pyperplan-style "optimal" for plan length only
-    plan: tuple[str, ...] = ()
-    encoded: tuple[str, ...] = ()
+    plan: tuple[Action, ...] = ()
+    encoded: tuple[GroundAction, ...] = ()
     cost = None
     message = child.message
     if child.actions is not None:
-        encoded = tuple(str(a) for a in child.actions)
+        encoded = child.actions
         ok, cost, reason = validate(inst, child.actions)
         if ok:
-            plan = tuple(str(to_domain(a)) for a in child.actions)
+            plan = tuple(to_domain(a) for a in child.actions)
         else:
             status, cost, message = Status.INVALID_PLAN, None, reason
     elif status.has_plan:

@@ -32,12 +32,21 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import assert_never
 
 import numpy as np
 
 from tamp.belief import angular_difference, cyclic_fuse, posterior_variance, wrap
 from tamp.belief.state import PRIOR_MEAN
-from tamp.domain.actions import DomainAction
+from tamp.domain.actions import (
+    Action,
+    AssumePose,
+    Insert,
+    ObserveTable,
+    Pick,
+    ReceiveFeedback,
+    ShowBlob,
+)
 from tamp.domain.instance import Instance
 from tamp.domain.observations import Outcome, TableObservation
 from tamp.domain.params import DEFAULT_NOISE
@@ -138,21 +147,22 @@ class AbstractWorld:
                 out.append((b.id, (float(pos[0]), float(pos[1]), float(pos[2]))))
         return TableObservation(tuple(out))
 
-    def execute(self, action: DomainAction) -> Outcome:
-        name, args = action.name, action.args
-        if name == "observe_table":
-            return Outcome(True, table=self.observe_table())
-        if name == "assume_pose":
-            return Outcome(True)
-        if name == "pick":
-            return self._pick(args[0])
-        if name == "show_blob":
-            return self._show(args[0])
-        if name == "receive_feedback":
-            return self._feedback(args[0])
-        if name == "insert":
-            return self._insert(args[0], args[1])
-        raise TampError(f"the abstract world cannot execute {action}")
+    def execute(self, action: Action) -> Outcome:
+        match action:
+            case ObserveTable():
+                return Outcome(True, table=self.observe_table())
+            case AssumePose():
+                return Outcome(True)
+            case Pick(blob=blob):
+                return self._pick(blob)
+            case ShowBlob(blob=blob):
+                return self._show(blob)
+            case ReceiveFeedback(blob=blob):
+                return self._feedback(blob)
+            case Insert(blob=blob, shape=shape):
+                return self._insert(blob, shape)
+            case _:
+                assert_never(action)
 
     def _pick(self, blob: str) -> Outcome:
         if self._holding is not None or blob not in self._on_table:

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import Protocol
 
-from tamp.domain.actions import DomainAction
+from tamp.domain.actions import Action
 from tamp.domain.instance import Instance
 from tamp.domain.observations import Outcome, TableObservation
 
@@ -25,6 +25,6 @@ class World(Protocol):
         """Look at the table."""
         ...
 
-    def execute(self, action: DomainAction) -> Outcome:
+    def execute(self, action: Action) -> Outcome:
         """Do one domain action and report what happened."""
         ...

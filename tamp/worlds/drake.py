@@ -34,14 +34,26 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Protocol
+from typing import Protocol, assert_never
 
 import numpy as np
 from pydrake.trajectories import PiecewisePolynomial
 from scipy.optimize import linear_sum_assignment
 
 from tamp.belief.gaussian import cyclic_fuse
-from tamp.domain.actions import DomainAction
+from tamp.domain.actions import (
+    NEUTRAL,
+    SHOW,
+    Action,
+    AssumePose,
+    Insert,
+    ObserveTable,
+    Pick,
+    Pose,
+    ReceiveFeedback,
+    Robot,
+    ShowBlob,
+)
 from tamp.domain.bounds import MIN_SIMILARITY
 from tamp.domain.instance import Blob, Instance, ShapeRef
 from tamp.domain.observations import Outcome, TableObservation
@@ -98,7 +110,7 @@ class Asker(Protocol):
     def __call__(self, blob: str, guess: str, candidates: Sequence[str]) -> str: ...
 
 
-Fault = Callable[["DrakeWorld", DomainAction, str], None]
+Fault = Callable[["DrakeWorld", Action, str], None]
 """A fault injector, called with the action and a phase: ``lifted`` (during a pick, after the
 lift and before the held check) and ``done`` (after every action)."""
 
@@ -287,7 +299,7 @@ class DrakeWorld:
         out.sort(key=lambda item: list(self._blobs).index(item[0]))
         return TableObservation(tuple((k, (p[0], p[1], p[2])) for k, p in out))
 
-    def execute(self, action: DomainAction) -> Outcome:
+    def execute(self, action: Action) -> Outcome:
         self.stats.actions += 1
         try:
             outcome = self._execute(action)
@@ -300,34 +312,35 @@ class DrakeWorld:
 
     # --- actions -----------------------------------------------------------------------------
 
-    def _execute(self, action: DomainAction) -> Outcome:
-        name, args = action.name, action.args
-        if name == "observe_table":
-            return Outcome(True, table=self.observe_table())
-        if name == "assume_pose":
-            return self._assume_pose(args[0], args[1])
-        if name == "pick":
-            return self._pick(action)
-        if name == "show_blob":
-            return self._show(args[0])
-        if name == "receive_feedback":
-            return self._feedback(args[0], args[1])
-        if name == "insert":
-            return self._insert(args[0], args[1])
-        raise TampError(f"the Drake world cannot execute {action}")
+    def _execute(self, action: Action) -> Outcome:
+        match action:
+            case ObserveTable():
+                return Outcome(True, table=self.observe_table())
+            case AssumePose(robot=robot, pose=pose):
+                return self._assume_pose(robot, pose)
+            case Pick():
+                return self._pick(action)
+            case ShowBlob(blob=blob):
+                return self._show(blob)
+            case ReceiveFeedback(blob=blob, shape=guess):
+                return self._feedback(blob, guess)
+            case Insert(blob=blob, shape=shape):
+                return self._insert(blob, shape)
+            case _:
+                assert_never(action)
 
-    def _assume_pose(self, robot: str, pose: str) -> Outcome:
-        if robot == "picker" and pose in ("neutral", "show"):
-            self._move(Arm.PICKER, Target.neutral() if pose == "neutral" else Target.show())
-        elif robot == "catcher" and pose == "neutral":
+    def _assume_pose(self, robot: Robot, pose: Pose) -> Outcome:
+        if robot is Robot.PICKER and pose in (NEUTRAL, SHOW):
+            self._move(Arm.PICKER, Target.neutral() if pose == NEUTRAL else Target.show())
+        elif robot is Robot.CATCHER and pose == NEUTRAL:
             self._move(Arm.CATCHER, Target.neutral())
-        elif robot == "catcher" and pose.startswith("cavity:"):
-            self._move(Arm.CATCHER, Target.present_cavity(pose.split(":", 1)[1]))
+        elif robot is Robot.CATCHER and pose.cavity is not None:
+            self._move(Arm.CATCHER, Target.present_cavity(pose.cavity))
         else:
-            raise TampError(f"the Drake world has no pose {pose!r} for the {robot}")
+            raise TampError(f"the Drake world has no pose {str(pose)!r} for the {robot}")
         return Outcome(True)
 
-    def _pick(self, action: DomainAction) -> Outcome:
+    def _pick(self, action: Pick) -> Outcome:
         blob = action.args[0]
         if self._held is not None or blob not in self._blobs:
             return Outcome(False, message=f"cannot pick {blob}: not on the table or hand full")
@@ -578,7 +591,7 @@ class ProgressWorld:
     def observe_table(self) -> TableObservation:
         return self.world.observe_table()
 
-    def execute(self, action: DomainAction) -> Outcome:
+    def execute(self, action: Action) -> Outcome:
         self.bar.set_postfix_str(f"{action}, sim {self.world.sim.time:.1f} s")
         outcome = self.world.execute(action)
         self.bar.update(1)

@@ -10,7 +10,21 @@ import pytest
 
 from tamp import belief as bq
 from tamp.belief.state import BeliefState, without_pieces
-from tamp.domain.actions import DomainAction, parse_action
+from tamp.domain.actions import (
+    NEUTRAL,
+    OVERSPHERE,
+    SHOW,
+    AssumePose,
+    Insert,
+    ObserveTable,
+    Pick,
+    Pose,
+    ReceiveFeedback,
+    Robot,
+    ShowBlob,
+    cavity,
+    parse_action,
+)
 from tamp.domain.generate import generate
 from tamp.domain.observations import Outcome, TableObservation
 from tamp.domain.params import Params
@@ -18,21 +32,38 @@ from tamp.domain.shapes import get_shape
 from tamp.errors import TampError
 from tamp.worlds.abstract import AbstractWorld, FaultConfig
 
-OBSERVE = DomainAction("observe_table")
+OBSERVE = ObserveTable()
 
 
 def test_parse_action_reads_every_planned_form() -> None:
-    assert parse_action("observe_table") == DomainAction("observe_table")
-    assert parse_action("pick(d1)") == DomainAction("pick", ("d1",))
-    assert parse_action("assume_pose(catcher, cavity:star5)") == DomainAction(
-        "assume_pose", ("catcher", "cavity:star5")
+    assert parse_action("observe_table") == ObserveTable()
+    assert parse_action("pick(d1)") == Pick("d1")
+    assert parse_action("assume_pose(catcher, cavity:star5)") == AssumePose(
+        Robot.CATCHER, cavity("star5")
     )
+    assert parse_action("assume_pose(picker, show)") == AssumePose(Robot.PICKER, SHOW)
+    assert parse_action("receive_feedback(d2, star5)") == ReceiveFeedback("d2", "star5")
     assert parse_action("receive_feedback(d2, star5)").args == ("d2", "star5")
     for text in ("insert(d1, star5)", "show_blob(d3)", "assume_pose(picker, show)"):
         assert str(parse_action(text)) == text
-    for bad in ("pick", "pick(d1, d2)", "fly(d1)", "pick(d1"):
+    bad_forms = (
+        "pick", "pick(d1, d2)", "fly(d1)", "pick(d1", "assume_pose(arm, show)",
+        "assume_pose(picker, flying)", "assume_pose(catcher, cavity:)",
+    )  # fmt: skip
+    for bad in bad_forms:
         with pytest.raises(TampError):
             parse_action(bad)
+
+
+def test_poses_are_values_that_print_and_parse_back() -> None:
+    assert Pose.parse("cavity:star5") == cavity("star5") and cavity("star5").cavity == "star5"
+    assert Pose.parse("neutral") == NEUTRAL != SHOW
+    for pose in (NEUTRAL, SHOW, OVERSPHERE, cavity("cross")):
+        assert Pose.parse(str(pose)) == pose
+    with pytest.raises(TampError):
+        Pose("cavity")
+    with pytest.raises(TampError):
+        Pose("upside-down")
 
 
 def _observe(belief: BeliefState, world: AbstractWorld, k: int) -> tuple[BeliefState, list]:
@@ -88,7 +119,7 @@ def _holding(inst_seed: int = 3, pieces: int = 1) -> tuple[BeliefState, Abstract
 
 def test_the_fused_rotation_is_the_cyclic_fusion_over_the_shape_period() -> None:
     belief, world, blob = _holding()
-    show = DomainAction("show_blob", (blob,))
+    show = ShowBlob(blob)
     observed = []
     for _ in range(5):
         outcome = world.execute(show)
@@ -109,7 +140,7 @@ def test_rotation_fusion_wraps_at_the_symmetry_period() -> None:
     belief, _, blob = _holding()
     period = get_shape(belief.ml_shape(blob)).period_deg
     for theta in (period - 1.0, 1.0):  # either side of the wrap: the mean is at 0
-        belief = belief.apply(DomainAction("show_blob", (blob,)), Outcome(True, rotation_deg=theta))
+        belief = belief.apply(ShowBlob(blob), Outcome(True, rotation_deg=theta))
     mean, _ = belief.rotation_estimate() or (math.nan, 0)
     assert min(mean, period - mean) == pytest.approx(0.0, abs=1e-9)
 
@@ -118,30 +149,28 @@ def test_a_show_replaces_the_row_and_a_failed_insertion_zeroes_its_pair() -> Non
     inst = generate(3, 2, colours=["blue"])
     belief = BeliefState.from_instance(inst)
     blob, (a, b, _) = "d1", (s.id for s in inst.shapes)
-    belief = replace(belief, holding=blob, picker="show")
+    belief = replace(belief, holding=blob, picker=SHOW)
     row = ((a, 0.9), (b, 0.3))
-    belief = belief.apply(DomainAction("show_blob", (blob,)), Outcome(True, similarity=row))
+    belief = belief.apply(ShowBlob(blob), Outcome(True, similarity=row))
     assert belief.s_value(blob, a) == 0.9 and belief.s_value(blob, b) == 0.3
-    belief = belief.apply(DomainAction("insert", (blob, a)), Outcome(False))
+    belief = belief.apply(Insert(blob, a), Outcome(False))
     assert belief.s_value(blob, a) == 0.0 and belief.holding == blob
     assert belief.to_instance().S[0, inst.shape_index(a)] == 0.0
     # Zero stays zero whatever a later show says.
-    belief = belief.apply(DomainAction("show_blob", (blob,)), Outcome(True, similarity=row))
+    belief = belief.apply(ShowBlob(blob), Outcome(True, similarity=row))
     assert belief.s_value(blob, a) == 0.0
     assert not belief.is_ml(blob, a)
 
 
 def test_the_real_answer_sets_m_and_u_and_a_failed_insertion_drops_them() -> None:
     inst = generate(3, 2, colours=["blue"])
-    belief = replace(BeliefState.from_instance(inst), holding="d1", picker="show")
+    belief = replace(BeliefState.from_instance(inst), holding="d1", picker=SHOW)
     wrong = inst.shapes[0].id
-    belief = belief.apply(
-        DomainAction("receive_feedback", ("d1", inst.shapes[1].id)), Outcome(True, answer=wrong)
-    )
+    belief = belief.apply(ReceiveFeedback("d1", inst.shapes[1].id), Outcome(True, answer=wrong))
     assert belief.committed == (("d1", wrong),) and belief.confirmed == (("d1", wrong),)
     assert belief.eta("d1") == 0.0 and belief.is_ml("d1", wrong)
     assert belief.to_instance().init.confirmed == (("d1", wrong),)
-    belief = belief.apply(DomainAction("insert", ("d1", wrong)), Outcome(False))
+    belief = belief.apply(Insert("d1", wrong), Outcome(False))
     assert belief.committed == () and belief.confirmed == ()
 
 
@@ -149,17 +178,17 @@ def test_to_instance_leaves_inserted_pieces_out_and_starts_from_now() -> None:
     belief, _world, blob = _holding(pieces=3, inst_seed=6)
     assert belief.base.truth is not None
     shape = belief.base.truth.shape_of(blob)
-    belief = replace(belief, picker="neutral", catcher=f"cavity:{shape}", m=4)
+    belief = replace(belief, picker=NEUTRAL, catcher=cavity(shape), m=4)
     inst = belief.to_instance()
     assert inst.init.holding == blob and inst.init.rotation_observations == 4
     assert inst.init.table_observations == bq.k_min(inst.params)
-    belief = belief.apply(DomainAction("insert", (blob, shape)), Outcome(True))
+    belief = belief.apply(Insert(blob, shape), Outcome(True))
     inst = belief.to_instance()
     assert inst.n == 2 and blob not in {b.id for b in inst.blobs}
     assert shape not in {s.id for s in inst.shapes}
     assert inst.truth is not None and len(inst.truth.blobs) == 2
-    assert inst.init.picker == "oversphere" and inst.init.holding is None
-    assert inst.init.catcher == f"cavity:{shape}"
+    assert inst.init.picker == OVERSPHERE and inst.init.holding is None
+    assert inst.init.catcher == cavity(shape)
 
 
 def test_without_pieces_matches_a_smaller_instance() -> None:
@@ -176,13 +205,13 @@ def test_preconditions_are_checked_on_the_live_belief() -> None:
     inst = generate(1, 1)
     belief = BeliefState.from_instance(inst)
     blob, shape = inst.blobs[0].id, inst.shapes[0].id
-    assert "eps_xyz" in (belief.check(DomainAction("pick", (blob,))) or "")
+    assert "eps_xyz" in (belief.check(Pick(blob)) or "")
     assert belief.check(OBSERVE) is None
-    assert belief.check(DomainAction("assume_pose", ("picker", "neutral")))
-    held = replace(belief, holding=blob, m=4, catcher=f"cavity:{shape}")
-    insert = DomainAction("insert", (blob, shape))
+    assert belief.check(AssumePose(Robot.PICKER, NEUTRAL))
+    held = replace(belief, holding=blob, m=4, catcher=cavity(shape))
+    insert = Insert(blob, shape)
     assert held.check(insert) is None
-    low = held.apply(DomainAction("show_blob", (blob,)), Outcome(True, similarity=((shape, 0.3),)))
+    low = held.apply(ShowBlob(blob), Outcome(True, similarity=((shape, 0.3),)))
     assert "b_min" in (replace(low, m=4).check(insert) or "")
     confirmed = replace(low, m=4, committed=((blob, shape),), confirmed=((blob, shape),))
     assert confirmed.check(insert) is None
@@ -194,13 +223,13 @@ def test_costs_follow_the_spec_formulas() -> None:
     b = replace(BeliefState.from_instance(inst), k=3, m=2, holding="d1")
     p = inst.params
     assert b.cost(OBSERVE) == bq.cost_observe_table(3, p)
-    assert b.cost(DomainAction("pick", ("d2",))) == bq.cost_pick(3, p)
-    assert b.cost(DomainAction("show_blob", ("d1",))) == bq.cost_show_blob(2, p)
+    assert b.cost(Pick("d2")) == bq.cost_pick(3, p)
+    assert b.cost(ShowBlob("d1")) == bq.cost_show_blob(2, p)
     eta = b.eta("d1")
     assert 0 < eta < 1
     s = inst.shapes[0].id
-    assert b.cost(DomainAction("insert", ("d1", s))) == 1 + eta
-    assert b.cost(DomainAction("receive_feedback", ("d1", s))) == 1 + p.zeta - eta
+    assert b.cost(Insert("d1", s)) == 1 + eta
+    assert b.cost(ReceiveFeedback("d1", s)) == 1 + p.zeta - eta
 
 
 def test_fault_rates_are_validated_and_applied() -> None:
@@ -208,12 +237,12 @@ def test_fault_rates_are_validated_and_applied() -> None:
         FaultConfig(wrong_answer_rate=1.5)
     inst = generate(1, 1)
     world = AbstractWorld(inst, 0, FaultConfig(grasp_failure_rate=1.0))
-    assert not world.execute(DomainAction("pick", (inst.blobs[0].id,))).success
+    assert not world.execute(Pick(inst.blobs[0].id)).success
     lying = AbstractWorld(generate(2, 1, colours=["green"]), 0, FaultConfig(wrong_answer_rate=1))
-    lying.execute(DomainAction("pick", ("d1",)))
+    lying.execute(Pick("d1"))
     truth = lying.instance.truth
     assert truth is not None
-    answer = lying.execute(DomainAction("receive_feedback", ("d1", "triangle"))).answer
+    answer = lying.execute(ReceiveFeedback("d1", "triangle")).answer
     assert answer is not None and answer != truth.shape_of("d1")
 
 

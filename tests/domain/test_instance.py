@@ -11,6 +11,7 @@ from typing import Any
 
 import pytest
 
+from tamp.domain.actions import NEUTRAL, SHOW, cavity
 from tamp.domain.instance import Init, Instance, dump, dumps, from_dict, load, loads
 from tamp.domain.params import Params
 from tamp.errors import InstanceError, TampError
@@ -278,7 +279,7 @@ def test_defaults_applied_when_omitted() -> None:
     )
     i = inst.init
     assert (i.table_observations, i.rotation_observations) == (0, 0)
-    assert (i.picker, i.catcher, i.holding) == ("neutral", "neutral", None)
+    assert (i.picker, i.catcher, i.holding) == (NEUTRAL, NEUTRAL, None)
     assert i.committed == () and i.confirmed == ()
     assert inst.truth is None
 
@@ -315,6 +316,8 @@ def test_mid_episode_init_loads() -> None:
     inst = from_dict(d)
     assert inst.init.committed == (("d1", "pentagon"),)
     assert inst.init.confirmed == (("d1", "pentagon"),)
+    assert (inst.init.picker, inst.init.catcher) == (SHOW, cavity("pentagon"))
+    assert inst.to_dict()["init"]["catcher"] == "cavity:pentagon"
     assert loads(dumps(inst)) == inst
 
 

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from tamp.belief import k_min, m_min, match_probabilities, normalised_entropy, sharpen
+from tamp.domain.actions import SHOW, AssumePose, Insert, Robot, cavity
 from tamp.domain.examples import reference_feedback_forced, reference_thesis_pair
 from tamp.domain.instance import Instance, from_dict
 from tamp.domain.params import Params
@@ -15,6 +16,7 @@ from tamp.encodings.classical import encode_classical
 from tamp.encodings.contexts import belief_graph
 from tamp.encodings.ground import GroundAction, to_domain
 from tamp.encodings.htn import encode_htn
+from tamp.errors import TampError
 from tamp.planners.results import Status
 from tamp.planners.runner import solve, validate
 
@@ -36,7 +38,7 @@ def _block(S: list[list[float]], **params: object) -> Instance:
 def _plan(inst: Instance, planner: str = "fast-downward-opt") -> list[str]:
     r = solve(inst, planner, "htn" if planner in ("aries-opt", "tamp-htn") else "classical")
     assert r.status is Status.OPTIMAL, r.message
-    return list(r.plan)
+    return [str(a) for a in r.plan]
 
 
 @pytest.mark.parametrize("planner", ["fast-downward-opt", "symk-opt"])
@@ -143,7 +145,7 @@ def test_mid_episode_start_holding_a_committed_blob() -> None:
         init=reference_thesis_pair().init.__class__(
             table_observations=8,
             rotation_observations=4,
-            picker="show",
+            picker=SHOW,
             holding="d1",
             committed=(("d1", "pentagon"),),
             confirmed=(("d1", "pentagon"),),
@@ -159,7 +161,7 @@ def test_htn_plans_are_classical_plans() -> None:
     inst = reference_thesis_pair()
     r = solve(inst, "aries", "htn", timeout=60)
     assert r.status.has_plan
-    ok, cost, _ = validate(inst, tuple(GroundAction.parse(a) for a in r.encoded_plan))
+    ok, cost, _ = validate(inst, r.encoded_plan)
     assert ok and cost == pytest.approx(r.cost)
 
 
@@ -191,7 +193,11 @@ def test_both_encodings_share_the_primitives() -> None:
     classical = {a.name for a in encode_classical(inst).actions}
     htn = {a.name for a in encode_htn(inst).actions}
     assert classical == htn
-    assert to_domain(GroundAction("assume_pose", ("catcher", "neutral", "cavity_star5"))).args == (
-        "catcher",
-        "cavity:star5",
+    turn = to_domain(GroundAction("assume_pose", ("catcher", "neutral", "cavity_star5")))
+    assert turn == AssumePose(Robot.CATCHER, cavity("star5"))
+    assert turn.args == ("catcher", "cavity:star5")
+    assert to_domain(GroundAction("insert_committed", ("d1", "star5", "c0", "c1"))) == Insert(
+        "d1", "star5"
     )
+    with pytest.raises(TampError, match="not an action"):
+        to_domain(GroundAction("fly", ("d1",)))

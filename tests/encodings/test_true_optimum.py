@@ -19,6 +19,7 @@ import numpy as np
 import pytest
 
 from tamp.belief import levels, match_probabilities, normalised_entropy, sharpen
+from tamp.domain.actions import ObserveTable
 from tamp.domain.examples import reference_feedback_forced, reference_thesis_pair
 from tamp.domain.generate import generate
 from tamp.domain.instance import Instance
@@ -133,7 +134,7 @@ def test_fast_downward_opt_reports_the_true_optimum(pieces: int, seed: int, rho:
     r = solve(inst, "fast-downward-opt", timeout=120)
     assert r.status is Status.OPTIMAL, r.message
     assert r.cost == pytest.approx(cost, abs=2e-3 * len(r.plan))
-    assert sum(a.startswith("observe_table") for a in r.plan) == observations
+    assert sum(isinstance(a, ObserveTable) for a in r.plan) == observations
 
 
 @pytest.mark.slow

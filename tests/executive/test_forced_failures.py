@@ -10,7 +10,16 @@ import pytest
 
 from tamp import belief as bq
 from tamp.belief.state import BeliefState
-from tamp.domain.actions import DomainAction
+from tamp.domain.actions import (
+    NEUTRAL,
+    SHOW,
+    Insert,
+    ObserveTable,
+    Pick,
+    ReceiveFeedback,
+    ShowBlob,
+    cavity,
+)
 from tamp.domain.generate import generate
 from tamp.domain.instance import dumps, from_dict, loads
 from tamp.domain.observations import Outcome
@@ -55,7 +64,7 @@ def _held(inst_json: dict[str, object]) -> BeliefState:
     inst = from_dict(inst_json)
     p = inst.params
     belief = BeliefState.from_instance(inst)
-    return replace(belief, k=8, holding="d1", picker="show", m=bq.m_min(p), rotation_obs=(0.0,))
+    return replace(belief, k=8, holding="d1", picker=SHOW, m=bq.m_min(p), rotation_obs=(0.0,))
 
 
 PAIR = {
@@ -81,18 +90,18 @@ def test_lessons_reach_the_planner_and_both_encodings() -> None:
         if f.fluent().name == "cleared" and v.bool_constant_value()
     }
     assert not any("d1" in c for c in cleared) and any("d2" in c for c in cleared)
-    insert = DomainAction("insert", ("d1", "pentagon"))
+    insert = Insert("d1", "pentagon")
     assert "asked about first" in str(
-        replace(taught, picker="neutral", catcher="cavity:pentagon").check(insert)
+        replace(taught, picker=NEUTRAL, catcher=cavity("pentagon")).check(insert)
     )
     # never_ask: the plan inserts without asking, even at an entropy that would ask.
     skip = belief.learn(never_ask="d1")
     r = solve(skip.to_instance(), "tamp-htn", "htn")
-    assert r.status.has_plan and not any(a.startswith("receive_feedback") for a in r.plan)
+    assert r.status.has_plan and not any(isinstance(a, ReceiveFeedback) for a in r.plan)
     r = solve(taught.to_instance(), "fast-downward", "classical")
     assert r.status.has_plan
-    firsts = [a for a in r.plan if a.startswith(("receive_feedback(d1", "insert(d1"))]
-    assert firsts[0].startswith("receive_feedback(d1")
+    firsts = [a for a in r.plan if isinstance(a, ReceiveFeedback | Insert) and a.blob == "d1"]
+    assert isinstance(firsts[0], ReceiveFeedback)
 
 
 def test_never_ask_is_dropped_when_b_min_forces_the_question() -> None:
@@ -118,11 +127,11 @@ def test_pose_misses_happen_at_the_rate_the_belief_promises(shows: int, softness
         world.seed = trial
         world.reset(inst)
         for _ in range(k):
-            world.execute(DomainAction("observe_table"))
-        assert world.execute(DomainAction("pick", (blob,))).success
+            world.execute(ObserveTable())
+        assert world.execute(Pick(blob)).success
         for _ in range(shows):
-            world.execute(DomainAction("show_blob", (blob,)))
-        out = world.execute(DomainAction("insert", (blob, shape)))
+            world.execute(ShowBlob(blob))
+        out = world.execute(Insert(blob, shape))
         assert out.success or out.pose_error
         misses += not out.success
     expected = 1 - (1 - bq.eps_rot(shows, p)) * (1 - bq.eps_xyz(k, p))
@@ -148,8 +157,8 @@ def test_the_pose_model_is_off_by_default() -> None:
     inst = generate(1, 0)
     assert inst.truth is not None
     world = AbstractWorld(inst, 0)
-    world.execute(DomainAction("observe_table"))
-    assert world.execute(DomainAction("pick", (inst.blobs[0].id,))).success
-    out = world.execute(DomainAction("insert", (inst.blobs[0].id, inst.truth.blobs[0].shape)))
+    world.execute(ObserveTable())
+    assert world.execute(Pick(inst.blobs[0].id)).success
+    out = world.execute(Insert(inst.blobs[0].id, inst.truth.blobs[0].shape))
     assert out == Outcome(True)
     assert np.isfinite(world._grasp_error)

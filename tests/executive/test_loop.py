@@ -8,7 +8,7 @@ from dataclasses import replace
 import pytest
 
 from tamp.belief.state import BeliefState
-from tamp.domain.actions import DomainAction
+from tamp.domain.actions import SHOW, Action, Insert, Pick, ReceiveFeedback, ShowBlob
 from tamp.domain.generate import generate
 from tamp.domain.instance import Instance, from_dict
 from tamp.domain.observations import Outcome
@@ -33,19 +33,19 @@ class ScriptedWorld(AbstractWorld):
         super().__init__(instance, seed, config)
         self.misses, self.lie = misses, lie
 
-    def execute(self, action: DomainAction) -> Outcome:
-        if action.name == "pick" and self.misses > 0:
+    def execute(self, action: Action) -> Outcome:
+        if isinstance(action, Pick) and self.misses > 0:
             self.misses -= 1
             return Outcome(False, message="scripted miss")
-        if action.name == "receive_feedback" and self.lie:
+        if isinstance(action, ReceiveFeedback) and self.lie:
             self.lie = False
             assert self.instance.truth is not None
-            true = self.instance.truth.shape_of(action.args[0])
-            colour = self.instance.blobs[self.instance.blob_index(action.args[0])].colour
+            true = self.instance.truth.shape_of(action.blob)
+            colour = self.instance.blobs[self.instance.blob_index(action.blob)].colour
             wrong = [
                 s.id
                 for s in self.instance.shapes
-                if s.colour == colour and s.id not in (true, action.args[1])
+                if s.colour == colour and s.id not in (true, action.shape)
             ]
             return Outcome(True, answer=wrong[0])
         return super().execute(action)
@@ -88,7 +88,9 @@ def test_a_grasp_failure_is_retried() -> None:
     assert s.success and s.grasp_failures == 1 and s.replans == 1
     (replan,) = _replans(episode.events)
     assert replan.reason is ReplanReason.GRASP_FAILED
-    picks = [e for e in episode.events if isinstance(e, OutcomeEvent) and "pick" in e.action]
+    picks = [
+        e for e in episode.events if isinstance(e, OutcomeEvent) and isinstance(e.action, Pick)
+    ]
     assert [p.success for p in picks][:2] == [False, True]
 
 
@@ -133,12 +135,12 @@ def test_direct_insertion_is_refused_when_entropy_rose_past_the_threshold() -> N
             "similarity": [[0.95, 0.3], [0.9, 0.9]],
         }
     )
-    planned = replace(BeliefState.from_instance(inst), holding="d1", picker="show")
+    planned = replace(BeliefState.from_instance(inst), holding="d1", picker=SHOW)
     now = planned.apply(
-        DomainAction("show_blob", ("d1",)),
+        ShowBlob("d1"),
         Outcome(True, similarity=(("cross", 0.9), ("circular_sector", 0.9))),
     )
-    insert = DomainAction("insert", ("d1", "cross"))
+    insert = Insert("d1", "cross")
     assert planned.eta("d1") < 0.75 <= now.eta("d1")
     assert "rose" in (_entropy_rose(insert, now, planned) or "")
     assert _entropy_rose(insert, now, now) is None  # the replanner saw it: obeyed

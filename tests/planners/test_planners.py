@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+import json
+
 import pytest
 
+from tamp.domain.actions import Action
 from tamp.domain.examples import example, reference_feedback_forced
 from tamp.encodings.ground import GroundAction
 from tamp.errors import PlannerError, UnsupportedError
 from tamp.planners.registry import ENCODINGS, PLANNERS, get_planner
-from tamp.planners.results import Status
+from tamp.planners.results import PlanResult, Status
 from tamp.planners.runner import solve, validate
 
 CASES = [(planner, encoding) for planner in PLANNERS for encoding in ENCODINGS]
@@ -42,8 +45,17 @@ def test_reported_cost_is_the_validated_cost() -> None:
     inst = reference_feedback_forced()
     r = solve(inst, "pyperplan")  # cost-blind: gets no metric, cost still validated
     assert r.cost_blind and r.status is Status.SOLVED
-    ok, cost, _ = validate(inst, tuple(GroundAction.parse(a) for a in r.encoded_plan))
+    ok, cost, _ = validate(inst, r.encoded_plan)
     assert ok and cost == pytest.approx(r.cost)
+    assert all(isinstance(a, GroundAction) for a in r.encoded_plan)
+
+
+def test_a_plan_is_typed_and_its_json_reads_back_the_same() -> None:
+    r = solve(reference_feedback_forced(), "fast-downward")
+    assert r.status.has_plan and all(isinstance(a, Action) for a in r.plan)
+    data = json.loads(json.dumps(r.to_json()))
+    assert all(isinstance(a, str) for a in data["plan"])
+    assert PlanResult.from_json(data) == r
 
 
 def test_a_hanging_planner_is_killed_at_the_hard_limit() -> None:

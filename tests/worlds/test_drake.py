@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 from pydrake.math import RigidTransform
 
-from tamp.domain.actions import DomainAction
+from tamp.domain.actions import Action
 from tamp.domain.scene import TABLE_TOP_Z
 from tamp.domain.shapes import PIECE_HEIGHT
 from tamp.executive.events import ReplanEvent, ReplanReason
@@ -50,7 +50,7 @@ def test_a_one_piece_episode_from_pixels_to_an_inserted_piece(tmp_path: Path) ->
 def test_a_dropped_piece_is_replanned_and_still_inserted() -> None:
     dropped: list[str] = []
 
-    def drop(world: DrakeWorld, action: DomainAction, phase: str) -> None:
+    def drop(world: DrakeWorld, action: Action, phase: str) -> None:
         if phase == "lifted" and not dropped:
             label = world.sim.held_piece()
             assert label is not None
