@@ -28,7 +28,7 @@ def one(pieces: int, seed: int, timeout_s: float) -> dict[str, object]:
     with DrakeWorld(DrakeConfig(pieces=pieces, seed=seed)) as world:
         build_s = time.perf_counter() - wall0
         executive = ExecutiveConfig(planner="tamp-htn", encoding="htn", timeout_s=timeout_s)
-        episode = run_episode(world.start(), world, executive)
+        episode = run_episode(world, executive)
         s, w = episode.summary, world.stats
         sim = world.sim.stats
     return {

@@ -10,7 +10,8 @@ shape's; keeping the raw observations lets that period change without losing the
 Identity: the live similarity matrix S (a show replaces the held blob's row), the
 committed set M and the confirmed set U, and the pairs a failed insertion ruled out,
 which stay 0 whatever later shows say. ``to_instance`` turns it into the instance of
-the next planning call.
+the next planning call. The belief never holds the truth: ``from_instance`` drops it, so
+no planning instance (and no log of one) carries it.
 """
 
 from __future__ import annotations
@@ -116,9 +117,10 @@ class BeliefState:
 
     @classmethod
     def from_instance(cls, inst: Instance) -> BeliefState:
+        """The belief an instance describes (its truth, if any, left out)."""
         init, p = inst.init, inst.params
         return cls(
-            base=inst,
+            base=inst if inst.truth is None else inst.replace(truth=None),
             similarity=inst.similarity,
             k=init.table_observations,
             position_var=bq.posterior_variance(init.table_observations, p.sigma_obs, p.sigma0),

@@ -101,7 +101,7 @@ def run_spec(spec: EpisodeSpec) -> EpisodeRecord:
     )
     start = time.perf_counter()
     try:
-        episode = run_episode(inst, AbstractWorld(inst, spec.seed, spec.faults), config)
+        episode = run_episode(AbstractWorld(inst, spec.seed, spec.faults), config)
     except Exception as e:  # keep the other episodes; the record says what went wrong
         episode = _crashed(inst, spec, f"{type(e).__name__}: {e}", time.perf_counter() - start)
     log = None if episode.summary.success else episode.to_json()

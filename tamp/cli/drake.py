@@ -82,9 +82,8 @@ def run_drake(args: argparse.Namespace) -> int:
     with DrakeWorld(config, ask=_terminal_ask if args.ask else None) as world:
         if world.meshcat is not None and args.meshcat:
             print(f"Meshcat: {world.meshcat.web_url()}")
-        instance = world.start()
         with tqdm(total=0, unit="action", file=sys.stderr, disable=args.quiet) as bar:
-            episode = run_episode(instance, ProgressWorld(world, bar), executive)
+            episode = run_episode(ProgressWorld(world, bar), executive)
     wall = time.perf_counter() - start
     write_atomic(log, json.dumps(episode.to_json(), indent=1) + "\n")
     if not args.quiet:

@@ -173,7 +173,7 @@ def run_run(args: argparse.Namespace) -> int:
 
     what = f"episode of {inst.n} pieces, {args.planner}, limit {args.timeout:g} s per plan"
     with live_status(what):
-        episode = run_episode(inst, AbstractWorld(inst, args.seed, faults), config)
+        episode = run_episode(AbstractWorld(inst, args.seed, faults), config)
     if not args.quiet:
         print(format_timeline(episode))
         print()

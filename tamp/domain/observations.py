@@ -23,6 +23,11 @@ class Outcome:
     (shape id -> value, the held blob's fresh row) come with show_blob; ``answer`` is
     the user's reply to receive_feedback. ``pose_error``: a failed insert met its
     cavity off pose (the shape was right; the position or rotation was not).
+
+    Diagnostics, which only a world can know because only it holds the truth, and which
+    the executive counts but never acts on: ``wrong_answer``, the user named a shape other
+    than the true one; ``rotation_miss``, a piece went in with the rotation estimate off
+    by more than alpha.
     """
 
     success: bool
@@ -32,3 +37,5 @@ class Outcome:
     answer: str | None = None
     message: str = ""
     pose_error: bool = False
+    wrong_answer: bool = False
+    rotation_miss: bool = False

@@ -1,7 +1,7 @@
 """The event log of an episode: what was planned, done, observed and why it replanned.
 
-Events hold typed values (domain actions); ``Episode.to_json`` writes them as JSON, each
-action in its printed form.
+Events hold typed values (domain actions, the planning instance); ``Episode.to_json``
+writes them as JSON, each action in its printed form, the instance as its JSON object.
 """
 
 from __future__ import annotations
@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from tamp.domain.actions import Action
+from tamp.domain.instance import Instance
 
 
 class ReplanReason(StrEnum):
@@ -37,7 +38,7 @@ class PlanEvent:
     wall_time_s: float
     engine_time_s: float | None
     message: str
-    instance: dict[str, Any] | None = None  # the instance, where no usable plan came back
+    instance: Instance | None = None  # the (truth-free) instance, where no plan came back
     kind: str = field(default="plan", init=False)
 
 
@@ -147,5 +148,7 @@ def event_json(event: Event) -> dict[str, Any]:
             value = [str(a) for a in value]
         elif f.name == "action":
             value = str(value)
+        elif isinstance(value, Instance):
+            value = value.to_dict()
         out[f.name] = value
     return out

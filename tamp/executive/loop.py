@@ -44,7 +44,6 @@ from tamp.domain.actions import (
 )
 from tamp.domain.instance import Instance
 from tamp.domain.observations import Outcome
-from tamp.domain.shapes import get_shape
 from tamp.errors import InstanceError
 from tamp.executive.events import (
     ActionEvent,
@@ -105,16 +104,19 @@ class _Tally:
 
 
 def run_episode(
-    instance: Instance,
     world: World,
     config: ExecutiveConfig | None = None,
     solve_fn: SolveFn | None = None,
 ) -> Episode:
-    """Run one episode on ``instance`` in ``world`` until success or failure."""
+    """Run one episode in ``world`` (reset here, once) until success or failure.
+
+    The executive starts from what ``reset`` returns and plans from its belief: neither
+    ever holds the truth, which stays in the world.
+    """
     cfg = config or ExecutiveConfig()
     plan_with: SolveFn = solve_fn or solve
     start = time.perf_counter()
-    world.reset(instance)
+    instance = world.reset()
     belief = BeliefState.from_instance(instance)
     t = _Tally()
     failure = ""
@@ -128,7 +130,7 @@ def run_episode(
         t.planning_s += result.wall_time_s
         # A planner that ran out of time may still hand over its best validated plan.
         usable = result.status.has_plan or (result.status is Status.TIMEOUT and bool(result.plan))
-        t.events.append(_plan_event(t.plans, result, None if usable else problem.to_dict()))
+        t.events.append(_plan_event(t.plans, result, None if usable else problem))
         if not usable:
             failure = f"planning failed ({result.status.value}): {result.message[:200]}"
             break
@@ -172,7 +174,7 @@ def run_episode(
     return Episode(summary, tuple(t.events))
 
 
-def _plan_event(index: int, r: PlanResult, instance: dict[str, Any] | None) -> PlanEvent:
+def _plan_event(index: int, r: PlanResult, instance: Instance | None) -> PlanEvent:
     """``instance`` is given exactly when the result brought no usable plan."""
     note = r.message[:500] if instance is not None else ""
     if instance is None and not r.status.has_plan:
@@ -219,10 +221,9 @@ def _execute_plan(
         cost = belief.cost(action)
         t.cost += cost
         t.events.append(ActionEvent(t.steps, action, cost))
-        rotation = belief.rotation_estimate(action.shape) if isinstance(action, Insert) else None
         outcome = world.execute(action)
         after = belief.apply(action, outcome)
-        _count(action, outcome, belief, rotation, t)
+        _count(action, outcome, belief, t)
         _observe(action, outcome, after, t)
         replan = _compare(action, outcome, t)
         if isinstance(action, ReceiveFeedback):
@@ -287,14 +288,9 @@ def _entropy_rose(action: Action, now: BeliefState, planned: BeliefState) -> str
     return None
 
 
-def _count(
-    action: Action,
-    outcome: Outcome,
-    before: BeliefState,
-    rotation: tuple[float, float] | None,
-    t: _Tally,
-) -> None:
-    truth = before.base.truth
+def _count(action: Action, outcome: Outcome, before: BeliefState, t: _Tally) -> None:
+    """Tally what happened; the world's diagnostics (a lie, a rotation miss) are counted,
+    never acted on."""
     match action:
         case ObserveTable():
             t.table += 1
@@ -302,21 +298,17 @@ def _count(
             t.shows += 1
         case Pick():
             t.grasp_failures += not outcome.success
-        case ReceiveFeedback(blob=blob):
+        case ReceiveFeedback():
             t.questions += 1
-            if truth is not None and outcome.answer != truth.shape_of(blob):
-                t.wrong_answers += 1  # a diagnostic only: the executive never acts on truth
-        case Insert(blob=blob, shape=shape):
+            t.wrong_answers += outcome.wrong_answer
+        case Insert():
             t.insert_attempts += 1
             t.pose_risk += 1.0 - (1.0 - before.eps_rot) * (1.0 - before.eps_xyz)
             if not outcome.success:
                 t.insert_failures += 1
                 t.pose_failures += outcome.pose_error
-            elif truth is not None and rotation is not None:
-                real = next(b.rotation_deg for b in truth.blobs if b.blob == blob)
-                error = bq.angular_difference(rotation[0], real, get_shape(shape).period_deg)
-                if abs(error) > before.base.params.alpha_deg:
-                    t.rotation_misses += 1  # the spec's insert ignores it; eps_rot bounds it
+            else:
+                t.rotation_misses += outcome.rotation_miss
         case AssumePose():
             pass
         case _:

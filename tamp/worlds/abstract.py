@@ -8,7 +8,10 @@ and the same user as far as possible.
 Choices of ours: a failed grasp leaves the piece where it was (the position belief
 stays valid) and the picker over the table; a poor grasp is a property of a grasp
 (drawn at pick, it lowers every show of that grasp, as in the thesis's figure 6.1); an
-insertion of the wrong shape always fails.
+insertion of the wrong shape always fails. The world alone holds the truth, so it reports
+what only the truth tells as diagnostics in the ``Outcome``: ``wrong_answer`` (the user
+lied) and ``rotation_miss`` (a piece went in with the estimate the executive fused from
+its shows off by more than alpha; the spec's insert ignores the rotation).
 
 The pose-error model (``FaultConfig.pose_failures``, off by default) makes the right
 shape fail too, as the thesis's robot did (6.2: small displacements kept a correctly
@@ -105,37 +108,49 @@ class FaultConfig:
 class AbstractWorld:
     """Samples observations and outcomes from a truth-bearing instance.
 
-    ``reset`` restarts the episode with fresh random streams from ``seed``, so an
-    episode is reproducible from (instance, seed, config).
+    Built from its configuration (the instance with its truth, a seed, the fault rates);
+    ``reset`` starts an episode with fresh random streams from ``seed`` and returns what
+    the robot knows at the start: the instance without its truth. An episode is
+    reproducible from (instance, seed, config). The world alone holds the truth; it
+    reports what only the truth tells (a lie, a rotation estimate off by more than alpha)
+    as diagnostics in each ``Outcome``.
     """
 
     def __init__(
         self, instance: Instance, seed: int = 0, config: FaultConfig | None = None
     ) -> None:
-        self.seed = seed
-        self.config = config or FaultConfig()
-        self.reset(instance)
-
-    def reset(self, instance: Instance) -> None:
         if instance.truth is None:
             raise TampError(f"instance {instance.name} has no truth: the world cannot simulate it")
         self.instance = instance
+        self.seed = seed
+        self.config = config or FaultConfig()
         self._truth = {t.blob: t for t in instance.truth.blobs}
         self._colour = {b.id: b.colour for b in instance.blobs}
-        self._remaining = {s.id for s in instance.shapes}
-        self._on_table = {b.id for b in instance.blobs}
+        self._started = False
+
+    def reset(self) -> Instance:
+        inst = self.instance
+        self._remaining = {s.id for s in inst.shapes}
+        self._on_table = {b.id for b in inst.blobs}
         self._holding: str | None = None
         self._grasp_factor = 1.0
         # What the executive has been told, to know the error its estimates carry.
-        self._seen: dict[str, list[np.ndarray]] = {b.id: [] for b in instance.blobs}
+        self._seen: dict[str, list[np.ndarray]] = {b.id: [] for b in inst.blobs}
         self._grasp_error = 0.0  # |fused table estimate - truth| of the held piece, at pick
         self._rotations: list[float] = []  # the shows of the held piece since the pick
         streams = np.random.SeedSequence(self.seed).spawn(5)
         self._rng_table, self._rng_show, self._rng_grasp, self._rng_user, self._rng_pose = (
             np.random.default_rng(s) for s in streams
         )
+        self._started = True
+        return inst.replace(truth=None)
+
+    def _check_started(self) -> None:
+        if not self._started:
+            raise TampError("the world has not been reset: call reset() to start an episode")
 
     def observe_table(self) -> TableObservation:
+        self._check_started()
         sigma = self.instance.params.sigma_obs
         out = []
         for b in self.instance.blobs:  # fixed order: one draw of 3 per blob on the table
@@ -148,6 +163,7 @@ class AbstractWorld:
         return TableObservation(tuple(out))
 
     def execute(self, action: Action) -> Outcome:
+        self._check_started()
         match action:
             case ObserveTable():
                 return Outcome(True, table=self.observe_table())
@@ -222,13 +238,7 @@ class AbstractWorld:
         """Draw whether the insertion misses on pose; the reason, or "" when it goes in."""
         p, cfg = self.instance.params, self.config
         truth = self._truth[blob]
-        period = get_shape(truth.shape).period_deg
-        mean, var = 0.0, math.inf
-        for theta in self._rotations:
-            mean, var = cyclic_fuse(mean, var, theta, p.nu_obs_deg**2, period)
-        rot_error = abs(angular_difference(mean, truth.rotation_deg, period))
-        if not self._rotations:
-            rot_error = math.inf
+        rot_error = self._rotation_error(blob, truth.shape)
         r_xyz, r_rot = self._grasp_error / p.delta, rot_error / p.alpha_deg
 
         def f(r: float) -> float:
@@ -249,6 +259,17 @@ class AbstractWorld:
         self._rotations = []
         return why
 
+    def _rotation_error(self, blob: str, shape: str) -> float:
+        """|estimate - truth| of the held piece's rotation, over ``shape``'s period, with the
+        estimate the executive fuses (4.12) from the shows since the pick; inf unshown."""
+        if not self._rotations:
+            return math.inf
+        period = get_shape(shape).period_deg
+        mean, var = 0.0, math.inf
+        for theta in self._rotations:
+            mean, var = cyclic_fuse(mean, var, theta, self.instance.params.nu_obs_deg**2, period)
+        return abs(angular_difference(mean, self._truth[blob].rotation_deg, period))
+
     def _feedback(self, blob: str) -> Outcome:
         true = self._truth[blob].shape
         wrong = sorted(
@@ -258,7 +279,7 @@ class AbstractWorld:
         )
         lie, pick = self._rng_user.random(2)
         if wrong and lie < self.config.wrong_answer_rate:
-            return Outcome(True, answer=wrong[int(pick * len(wrong))])
+            return Outcome(True, answer=wrong[int(pick * len(wrong))], wrong_answer=True)
         return Outcome(True, answer=true)
 
     def _insert(self, blob: str, shape: str) -> Outcome:
@@ -270,6 +291,8 @@ class AbstractWorld:
             miss = self._pose_miss(blob)
             if miss:
                 return Outcome(False, message=miss, pose_error=True)
+        # The spec's insert ignores the rotation; eps_rot bounds how often it is off.
+        off = self._rotation_error(blob, shape) > self.instance.params.alpha_deg
         self._holding = None
         self._remaining.discard(shape)
-        return Outcome(True)
+        return Outcome(True, rotation_miss=bool(self._rotations) and off)

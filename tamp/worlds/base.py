@@ -1,8 +1,10 @@
 """What the executive needs from a world: observe the table, execute a domain action.
 
 The same ``World`` protocol serves the abstract world (which samples the stochastic
-model of docs/domain.md section 5) and a physical simulation; the executive never
-reads a world's truth, only the ``Outcome`` of what it did.
+model of docs/domain.md section 5) and a physical simulation. A world is built from its
+configuration and ``reset`` once per episode; it alone holds the truth. The executive
+sees what ``reset`` returns (the truth-free instance the robot starts from) and the
+``Outcome`` of each action, whose diagnostics the world fills in.
 """
 
 from __future__ import annotations
@@ -17,8 +19,8 @@ from tamp.domain.observations import Outcome, TableObservation
 class World(Protocol):
     """A world the executive acts in."""
 
-    def reset(self, instance: Instance) -> None:
-        """Start an episode on ``instance`` (a world may read its truth; planners do not)."""
+    def reset(self) -> Instance:
+        """Start an episode: what the robot knows at its start, as a truth-free instance."""
         ...
 
     def observe_table(self) -> TableObservation:

@@ -278,13 +278,10 @@ class DrakeWorld:
 
     # --- the World protocol ------------------------------------------------------------------
 
-    def reset(self, instance: Instance) -> None:
-        """The world is built once per episode; ``instance`` must be the one ``start`` built."""
-        if self._instance is None:
-            self.start(instance.name)
-        assert self._instance is not None
-        if {b.id for b in instance.blobs} != {b.id for b in self._instance.blobs}:
-            raise TampError(f"instance {instance.name} is not the one this Drake world perceived")
+    def reset(self) -> Instance:
+        """The episode's planning instance, perceived at the first call (``start``): a Drake
+        world is built for one episode, so a later call returns the same instance."""
+        return self._instance if self._instance is not None else self.start()
 
     def observe_table(self) -> TableObservation:
         view = self._look()
@@ -323,7 +320,11 @@ class DrakeWorld:
             case ShowBlob(blob=blob):
                 return self._show(blob)
             case ReceiveFeedback(blob=blob, shape=guess):
-                return self._feedback(blob, guess)
+                label = self.sim.held_piece()
+                outcome = self._feedback(blob, guess)
+                if label is None or outcome.answer is None:
+                    return outcome
+                return replace(outcome, wrong_answer=outcome.answer != self.sim.shape_of(label))
             case Insert(blob=blob, shape=shape):
                 return self._insert(blob, shape)
             case _:
@@ -585,8 +586,8 @@ class ProgressWorld:
         self.world = world
         self.bar = bar
 
-    def reset(self, instance: Instance) -> None:
-        self.world.reset(instance)
+    def reset(self) -> Instance:
+        return self.world.reset()
 
     def observe_table(self) -> TableObservation:
         return self.world.observe_table()

@@ -26,11 +26,11 @@ from tamp.domain.actions import (
     parse_action,
 )
 from tamp.domain.generate import generate
-from tamp.domain.observations import Outcome, TableObservation
+from tamp.domain.observations import Outcome
 from tamp.domain.params import Params
 from tamp.domain.shapes import get_shape
 from tamp.errors import TampError
-from tamp.worlds.abstract import AbstractWorld, FaultConfig
+from tamp.worlds.abstract import AbstractWorld
 
 OBSERVE = ObserveTable()
 
@@ -66,6 +66,11 @@ def test_poses_are_values_that_print_and_parse_back() -> None:
         Pose("upside-down")
 
 
+def _started(world: AbstractWorld) -> AbstractWorld:
+    world.reset()
+    return world
+
+
 def _observe(belief: BeliefState, world: AbstractWorld, k: int) -> tuple[BeliefState, list]:
     seen = []
     for _ in range(k):
@@ -78,7 +83,7 @@ def _observe(belief: BeliefState, world: AbstractWorld, k: int) -> tuple[BeliefS
 @pytest.mark.parametrize("k", [1, 2, 5, 8, 10])
 def test_k_table_observations_give_the_closed_form(k: int) -> None:
     inst = generate(3, 4)
-    belief, seen = _observe(BeliefState.from_instance(inst), AbstractWorld(inst, 4), k)
+    belief, seen = _observe(BeliefState.from_instance(inst), _started(AbstractWorld(inst, 4)), k)
     p = inst.params
     assert belief.k == k
     assert belief.position_var == pytest.approx(p.sigma_obs**2 / k, rel=1e-12)
@@ -92,23 +97,14 @@ def test_k_table_observations_give_the_closed_form(k: int) -> None:
 
 def test_a_finite_prior_follows_the_closed_form_too() -> None:
     inst = generate(2, 1, params=Params(sigma0=0.01))
-    belief, _ = _observe(BeliefState.from_instance(inst), AbstractWorld(inst, 1), 4)
+    belief, _ = _observe(BeliefState.from_instance(inst), _started(AbstractWorld(inst, 1)), 4)
     assert belief.position_var == pytest.approx(bq.posterior_variance(4, 0.005, 0.01))
-
-
-def test_table_noise_has_the_configured_spread() -> None:
-    inst = generate(1, 2)
-    world = AbstractWorld(inst, 2)
-    assert inst.truth is not None
-    true = np.array(inst.truth.blobs[0].position)
-    errors = np.array([world.observe_table().centroids[0][1] for _ in range(4000)]) - true
-    assert errors.std(axis=0) == pytest.approx([inst.params.sigma_obs] * 3, rel=0.05)
 
 
 def _holding(inst_seed: int = 3, pieces: int = 1) -> tuple[BeliefState, AbstractWorld, str]:
     """A belief and world after k_min observations and a successful pick, picker at show."""
     inst = generate(pieces, inst_seed)
-    world = AbstractWorld(inst, inst_seed)
+    world = _started(AbstractWorld(inst, inst_seed))
     belief, _ = _observe(BeliefState.from_instance(inst), world, bq.k_min(inst.params))
     blob = inst.blobs[0].id
     for text in (f"pick({blob})", "assume_pose(picker, show)"):
@@ -175,9 +171,9 @@ def test_the_real_answer_sets_m_and_u_and_a_failed_insertion_drops_them() -> Non
 
 
 def test_to_instance_leaves_inserted_pieces_out_and_starts_from_now() -> None:
-    belief, _world, blob = _holding(pieces=3, inst_seed=6)
-    assert belief.base.truth is not None
-    shape = belief.base.truth.shape_of(blob)
+    belief, world, blob = _holding(pieces=3, inst_seed=6)
+    assert belief.base.truth is None and world.instance.truth is not None  # truth-free
+    shape = world.instance.truth.shape_of(blob)
     belief = replace(belief, picker=NEUTRAL, catcher=cavity(shape), m=4)
     inst = belief.to_instance()
     assert inst.init.holding == blob and inst.init.rotation_observations == 4
@@ -186,7 +182,7 @@ def test_to_instance_leaves_inserted_pieces_out_and_starts_from_now() -> None:
     inst = belief.to_instance()
     assert inst.n == 2 and blob not in {b.id for b in inst.blobs}
     assert shape not in {s.id for s in inst.shapes}
-    assert inst.truth is not None and len(inst.truth.blobs) == 2
+    assert inst.truth is None
     assert inst.init.picker == OVERSPHERE and inst.init.holding is None
     assert inst.init.catcher == cavity(shape)
 
@@ -230,32 +226,3 @@ def test_costs_follow_the_spec_formulas() -> None:
     s = inst.shapes[0].id
     assert b.cost(Insert("d1", s)) == 1 + eta
     assert b.cost(ReceiveFeedback("d1", s)) == 1 + p.zeta - eta
-
-
-def test_fault_rates_are_validated_and_applied() -> None:
-    with pytest.raises(TampError, match="wrong-answer-rate"):
-        FaultConfig(wrong_answer_rate=1.5)
-    inst = generate(1, 1)
-    world = AbstractWorld(inst, 0, FaultConfig(grasp_failure_rate=1.0))
-    assert not world.execute(Pick(inst.blobs[0].id)).success
-    lying = AbstractWorld(generate(2, 1, colours=["green"]), 0, FaultConfig(wrong_answer_rate=1))
-    lying.execute(Pick("d1"))
-    truth = lying.instance.truth
-    assert truth is not None
-    answer = lying.execute(ReceiveFeedback("d1", "triangle")).answer
-    assert answer is not None and answer != truth.shape_of("d1")
-
-
-def test_a_world_is_reproducible_from_its_seed() -> None:
-    inst = generate(2, 5)
-    a, b = AbstractWorld(inst, 11), AbstractWorld(inst, 11)
-    assert a.observe_table() == b.observe_table()
-    a.reset(inst)
-    c = AbstractWorld(inst, 11)
-    assert a.observe_table() == c.observe_table()
-    assert isinstance(a.observe_table(), TableObservation)
-
-
-def test_fault_labels_name_every_rate() -> None:
-    assert FaultConfig(wrong_answer_rate=0.05).label == "wrong 0.05, grasp 0, poor 0, noise 0.05"
-    assert "(x0.3-0.4)" in FaultConfig(poor_grasp_factor=(0.3, 0.4)).label

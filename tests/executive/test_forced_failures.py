@@ -36,7 +36,7 @@ RED = generate(3, 1, ["red"])
 def _run(mode: str, planner: str = "fast-downward") -> tuple[object, ...]:
     encoding = "htn" if planner == "tamp-htn" else "classical"
     config = ExecutiveConfig(planner=planner, encoding=encoding, forced_failures=mode)  # type: ignore[arg-type]
-    episode = run_episode(RED, AbstractWorld(RED, 1), config)
+    episode = run_episode(AbstractWorld(RED, 1), config)
     assert episode.summary.success, episode.summary.failure
     return episode.summary, episode.events  # type: ignore[return-value]
 
@@ -125,7 +125,7 @@ def test_pose_misses_happen_at_the_rate_the_belief_promises(shows: int, softness
     misses, trials = 0, 1500
     for trial in range(trials):
         world.seed = trial
-        world.reset(inst)
+        world.reset()
         for _ in range(k):
             world.execute(ObserveTable())
         assert world.execute(Pick(blob)).success
@@ -144,7 +144,7 @@ def test_the_executive_replans_after_a_pose_miss_and_keeps_the_shape() -> None:
     inst = generate(2, 4, noise=0.0)
     faults = FaultConfig(perception_noise=0.0, pose_failures=True, pose_softness=1.0)
     config = ExecutiveConfig(planner="tamp-htn", encoding="htn")
-    episode = run_episode(inst, AbstractWorld(inst, 4, faults), config)
+    episode = run_episode(AbstractWorld(inst, 4, faults), config)
     s = episode.summary
     assert s.success, s.failure
     assert s.pose_failures > 0 and s.insert_failures == s.pose_failures
@@ -157,6 +157,7 @@ def test_the_pose_model_is_off_by_default() -> None:
     inst = generate(1, 0)
     assert inst.truth is not None
     world = AbstractWorld(inst, 0)
+    world.reset()
     world.execute(ObserveTable())
     assert world.execute(Pick(inst.blobs[0].id)).success
     out = world.execute(Insert(inst.blobs[0].id, inst.truth.blobs[0].shape))

@@ -47,7 +47,7 @@ class ScriptedWorld(AbstractWorld):
                 for s in self.instance.shapes
                 if s.colour == colour and s.id not in (true, action.shape)
             ]
-            return Outcome(True, answer=wrong[0])
+            return Outcome(True, answer=wrong[0], wrong_answer=True)  # it knows the truth
         return super().execute(action)
 
 
@@ -57,7 +57,7 @@ def _replans(episode_events: tuple[object, ...]) -> list[ReplanEvent]:
 
 def test_no_noise_and_a_perfect_user_execute_exactly_the_first_plan() -> None:
     inst = generate(4, 3, noise=0.0)
-    episode = run_episode(inst, AbstractWorld(inst, 3, NO_NOISE))
+    episode = run_episode(AbstractWorld(inst, 3, NO_NOISE))
     s = episode.summary
     assert s.success and s.replans == 0 and s.plans == 1
     (plan,) = [e for e in episode.events if isinstance(e, PlanEvent)]
@@ -73,7 +73,7 @@ def test_no_noise_and_a_perfect_user_execute_exactly_the_first_plan() -> None:
 def test_a_wrong_answer_triggers_a_replan_that_still_finishes() -> None:
     # b_min = 1: every insertion needs the user's confirmation.
     inst = generate(3, 2, colours=["blue"], params=Params(b_min=1.0))
-    episode = run_episode(inst, ScriptedWorld(inst, 2, lie=True))
+    episode = run_episode(ScriptedWorld(inst, 2, lie=True))
     s = episode.summary
     assert s.success, s.failure
     reasons = [r.reason for r in _replans(episode.events)]
@@ -83,7 +83,7 @@ def test_a_wrong_answer_triggers_a_replan_that_still_finishes() -> None:
 
 def test_a_grasp_failure_is_retried() -> None:
     inst = generate(2, 5)
-    episode = run_episode(inst, ScriptedWorld(inst, 5, misses=1))
+    episode = run_episode(ScriptedWorld(inst, 5, misses=1))
     s = episode.summary
     assert s.success and s.grasp_failures == 1 and s.replans == 1
     (replan,) = _replans(episode.events)
@@ -97,7 +97,7 @@ def test_a_grasp_failure_is_retried() -> None:
 def test_a_show_similarity_below_b_min_leads_to_a_question() -> None:
     inst = generate(1, 4, noise=0.0)
     faults = FaultConfig(perception_noise=0.0, poor_grasp_rate=1.0, poor_grasp_factor=(0.4, 0.4))
-    episode = run_episode(inst, AbstractWorld(inst, 4, faults))
+    episode = run_episode(AbstractWorld(inst, 4, faults))
     s = episode.summary
     assert s.success and s.questions == 1
     (replan,) = _replans(episode.events)
@@ -107,7 +107,7 @@ def test_a_show_similarity_below_b_min_leads_to_a_question() -> None:
 def test_the_replanning_budget_ends_the_episode() -> None:
     inst = generate(1, 1)
     config = ExecutiveConfig(max_replans=2)
-    episode = run_episode(inst, ScriptedWorld(inst, 1, misses=100), config)
+    episode = run_episode(ScriptedWorld(inst, 1, misses=100), config)
     s = episode.summary
     assert not s.success and "budget" in s.failure and s.plans == 3 and s.replans == 2
 
@@ -117,10 +117,13 @@ def test_a_planning_failure_fails_the_episode_cleanly() -> None:
         return PlanResult(Status.UNSOLVABLE, planner, enc, (), (), None, 0.1, None, "", False, "no")
 
     inst = generate(1, 1)
-    episode = run_episode(inst, AbstractWorld(inst, 1), solve_fn=unsolvable)
+    episode = run_episode(AbstractWorld(inst, 1), solve_fn=unsolvable)
     assert not episode.summary.success and "unsolvable" in episode.summary.failure
     (plan,) = [e for e in episode.events if isinstance(e, PlanEvent)]
-    assert plan.instance is not None and from_dict(plan.instance) == inst  # reproducible
+    # The logged instance reproduces the call, and carries no truth.
+    assert plan.instance == inst.replace(truth=None)
+    logged = episode.to_json()["events"][0]["instance"]
+    assert "truth" not in logged and from_dict(logged) == plan.instance
 
 
 def test_direct_insertion_is_refused_when_entropy_rose_past_the_threshold() -> None:
@@ -151,7 +154,36 @@ def test_a_timed_out_planner_hands_over_its_best_plan() -> None:
         return replace(solve(inst, "fast-downward", enc, t, m), status=Status.TIMEOUT)
 
     inst = generate(1, 2)
-    episode = run_episode(inst, AbstractWorld(inst, 2), solve_fn=timed_out)
+    episode = run_episode(AbstractWorld(inst, 2), solve_fn=timed_out)
     assert episode.summary.success
     (plan,) = [e for e in episode.events if isinstance(e, PlanEvent)]
     assert plan.status == "timeout" and plan.message == "(best plan so far)"
+
+
+def test_no_planning_instance_carries_the_truth() -> None:
+    seen: list[Instance] = []
+
+    def recording(inst: Instance, planner: str, enc: str, t: float, m: int | None) -> PlanResult:
+        seen.append(inst)
+        return solve(inst, "fast-downward", enc, t, m)
+
+    inst = generate(2, 5)
+    assert inst.truth is not None
+    episode = run_episode(ScriptedWorld(inst, 5, misses=1), solve_fn=recording)
+    assert episode.summary.success and len(seen) == episode.summary.plans == 2
+    assert all(planned.truth is None for planned in seen)
+
+
+class RotationMissWorld(AbstractWorld):
+    """Says every insertion that fitted went in with its rotation estimate off."""
+
+    def execute(self, action: Action) -> Outcome:
+        out = super().execute(action)
+        return replace(out, rotation_miss=out.success) if isinstance(action, Insert) else out
+
+
+def test_the_summary_counts_the_worlds_diagnostics() -> None:
+    inst = generate(3, 2, noise=0.0)
+    s = run_episode(RotationMissWorld(inst, 2, NO_NOISE)).summary
+    assert s.success and s.rotation_misses == inst.n and s.wrong_answers == 0
+    assert run_episode(AbstractWorld(inst, 2, NO_NOISE)).summary.rotation_misses < inst.n

@@ -36,9 +36,9 @@ def test_the_layout_is_seeded_and_the_kit_has_its_size() -> None:
 def test_a_one_piece_episode_from_pixels_to_an_inserted_piece(tmp_path: Path) -> None:
     replay = tmp_path / "replay.html"
     with DrakeWorld(DrakeConfig(pieces=1, seed=ONE_PIECE_SEED, record=replay)) as world:
-        instance = world.start()
+        instance = world.reset()
         assert instance.truth is None and instance.n == 1
-        episode = run_episode(instance, world, HTN)
+        episode = run_episode(world, HTN)
         assert episode.summary.success, episode.summary.failure
         assert world.sim.piece_pose(world.sim.pieces[0]).translation()[2] < -1.0  # in the ball
     html = replay.read_text()
@@ -65,7 +65,7 @@ def test_a_dropped_piece_is_replanned_and_still_inserted() -> None:
             dropped.append(label)
 
     with DrakeWorld(DrakeConfig(pieces=1, seed=ONE_PIECE_SEED), fault=drop) as world:
-        episode = run_episode(world.start(), world, HTN)
+        episode = run_episode(world, HTN)
     assert dropped
     reasons = [e.reason for e in episode.events if isinstance(e, ReplanEvent)]
     assert ReplanReason.GRASP_FAILED in reasons
