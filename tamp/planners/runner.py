@@ -2,8 +2,10 @@
 
 Each solve runs in a child process that leads its own process group, so a planner
 that crashes, hangs or ignores its timeout (tamer, pyperplan) is killed with all its
-subprocesses and never takes the caller down. The child inherits the instance (a fork:
-nothing is serialised) and sends back plain action names; the parent re-binds them to
+subprocesses and never takes the caller down. The child inherits the instance and its
+belief graph (a fork: nothing is serialised; the graph, with its Sinkhorn runs, is computed
+once per solve, here, for the encoding and the validation alike) and sends back plain
+action names; the parent re-binds them to
 the real-cost classical problem and replays them with UP's ``SequentialPlanValidator``:
 the status and cost reported are the validated ones, a plan that fails validation is
 ``invalid-plan``, and the plan comes back as typed domain actions.
@@ -30,6 +32,7 @@ from unified_planning.shortcuts import OneshotPlanner, get_environment
 from tamp.domain.actions import Action
 from tamp.domain.instance import Instance
 from tamp.encodings.classical import encode_classical
+from tamp.encodings.contexts import BeliefGraph, belief_graph
 from tamp.encodings.costs import CostMode
 from tamp.encodings.ground import GroundAction, to_domain
 from tamp.encodings.htn import encode_htn
@@ -60,8 +63,12 @@ def setup_environment(engine: str | None = None) -> None:
         register(env)
 
 
-def encode(inst: Instance, encoding: str, mode: CostMode) -> Problem:
-    return encode_htn(inst, mode) if encoding == "htn" else encode_classical(inst, mode)
+def encode(
+    inst: Instance, encoding: str, mode: CostMode, graph: BeliefGraph | None = None
+) -> Problem:
+    if encoding == "htn":
+        return encode_htn(inst, mode, graph)
+    return encode_classical(inst, mode, graph)
 
 
 @dataclass(frozen=True)
@@ -72,9 +79,11 @@ class _ChildResult:
     message: str
 
 
-def _solve_here(inst: Instance, spec: PlannerSpec, encoding: str, timeout: float) -> _ChildResult:
+def _solve_here(
+    inst: Instance, graph: BeliefGraph, spec: PlannerSpec, encoding: str, timeout: float
+) -> _ChildResult:
     setup_environment(spec.engine)
-    problem = encode(inst, encoding, spec.costs)
+    problem = encode(inst, encoding, spec.costs, graph)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # kind warnings: we checked the kind ourselves
         with OneshotPlanner(name=spec.engine) as planner:
@@ -97,8 +106,9 @@ def _solve_here(inst: Instance, spec: PlannerSpec, encoding: str, timeout: float
     return _ChildResult(result.status.name, actions, float(t) if t else None, log)
 
 
-def _child(conn: Connection, inst: Instance, planner: str, encoding: str, timeout: float,
-           memory_mb: int | None, workdir: str, watch: tuple[int, int]) -> None:  # fmt: skip
+def _child(conn: Connection, inst: Instance, graph: BeliefGraph, planner: str, encoding: str,
+           timeout: float, memory_mb: int | None, workdir: str,
+           watch: tuple[int, int]) -> None:  # fmt: skip
     os.setsid()  # lead a new process group, so the parent can kill our planner subprocesses
     guard_group(*watch, workdir)  # and die, group and all, with the parent however it ends
     # Some engines leave files in the working directory (Fast Downward's output.sas);
@@ -110,7 +120,7 @@ def _child(conn: Connection, inst: Instance, planner: str, encoding: str, timeou
         limit = memory_mb * 1024 * 1024
         resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
     try:
-        out: Any = _solve_here(inst, get_planner(planner), encoding, timeout)
+        out: Any = _solve_here(inst, graph, get_planner(planner), encoding, timeout)
     except MemoryError:
         out = _ChildResult("MEMOUT", None, None, "out of memory")
     except BaseException as e:  # anything an engine throws is a crash of that run
@@ -143,13 +153,14 @@ def solve(
     spec = get_planner(planner)
     spec.check(encoding)
     start = time.perf_counter()
+    graph = belief_graph(inst)  # once: the child encodes with it, the validation reuses it
     ctx = mp.get_context("fork")
     recv, send = ctx.Pipe(duplex=False)
     workdir = tempfile.mkdtemp(prefix="tamp-plan-")
     watch = watch_pipe()
     proc = ctx.Process(
         target=_child,
-        args=(send, inst, planner, encoding, timeout, memory_mb, workdir, watch),
+        args=(send, inst, graph, planner, encoding, timeout, memory_mb, workdir, watch),
     )
     child: _ChildResult | None = None
     try:  # every way out (an answer, the hard limit, Ctrl-C, SIGTERM) kills the group
@@ -176,7 +187,7 @@ def solve(
             None,
             "killed at the hard time limit" if timed_out else f"planner process died (exit {code})",
         )
-    return _result(inst, spec, encoding, child, wall)
+    return _result(inst, graph, spec, encoding, child, wall)
 
 
 def _kill_group(proc: mp.process.BaseProcess) -> None:
@@ -186,8 +197,8 @@ def _kill_group(proc: mp.process.BaseProcess) -> None:
     proc.join(5)
 
 
-def _result(inst: Instance, spec: PlannerSpec, encoding: str, child: _ChildResult,
-            wall: float) -> PlanResult:  # fmt: skip
+def _result(inst: Instance, graph: BeliefGraph, spec: PlannerSpec, encoding: str,
+            child: _ChildResult, wall: float) -> PlanResult:  # fmt: skip
     status = _STATUS.get(child.engine_status, Status.CRASH)
     if status is Status.OPTIMAL and not spec.optimal:
         status = Status.SOLVED  # e.g. pyperplan-style "optimal" for plan length only
@@ -197,7 +208,7 @@ def _result(inst: Instance, spec: PlannerSpec, encoding: str, child: _ChildResul
     message = child.message
     if child.actions is not None:
         encoded = child.actions
-        ok, cost, reason = validate(inst, child.actions)
+        ok, cost, reason = validate(inst, child.actions, graph)
         if ok:
             plan = tuple(to_domain(a) for a in child.actions)
         else:
@@ -219,9 +230,13 @@ def _result(inst: Instance, spec: PlannerSpec, encoding: str, child: _ChildResul
     )
 
 
-def validate(inst: Instance, actions: tuple[GroundAction, ...]) -> tuple[bool, float | None, str]:
-    """Replay ``actions`` on the real-cost classical encoding: (valid, cost, reason)."""
-    problem = encode_classical(inst, "real")
+def validate(
+    inst: Instance, actions: tuple[GroundAction, ...], graph: BeliefGraph | None = None
+) -> tuple[bool, float | None, str]:
+    """Replay ``actions`` on the real-cost classical encoding: (valid, cost, reason).
+
+    ``graph``: the instance's belief graph, when the caller has it already."""
+    problem = encode_classical(inst, "real", graph)
     try:
         plan = SequentialPlan(
             [

@@ -3,13 +3,19 @@
 from __future__ import annotations
 
 import json
+import os
+from pathlib import Path
 
 import pytest
 
 from tamp.domain.actions import Action
 from tamp.domain.examples import example, reference_feedback_forced
+from tamp.domain.instance import Instance
+from tamp.encodings import classical, contexts
+from tamp.encodings.contexts import BeliefGraph
 from tamp.encodings.ground import GroundAction
 from tamp.errors import PlannerError, UnsupportedError
+from tamp.planners import runner
 from tamp.planners.registry import ENCODINGS, PLANNERS, get_planner
 from tamp.planners.results import PlanResult, Status
 from tamp.planners.runner import solve, validate
@@ -64,3 +70,26 @@ def test_a_hanging_planner_is_killed_at_the_hard_limit() -> None:
     r = solve(inst, "tamer", timeout=1.0)
     assert r.status in (Status.TIMEOUT, Status.SOLVED)
     assert r.wall_time_s < 1.0 + 10.0
+
+
+@pytest.mark.parametrize(
+    ("planner", "encoding"), [("fast-downward", "classical"), ("tamp-htn", "htn")]
+)
+def test_the_belief_graph_is_computed_once_per_solve(
+    planner: str, encoding: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # A spy on the real function, in the parent and the forked child alike: each call
+    # appends a line to a file both processes see.
+    calls = tmp_path / "calls"
+    real = contexts.belief_graph
+
+    def counted(inst: Instance) -> BeliefGraph:
+        with calls.open("a") as f:
+            f.write(f"{os.getpid()}\n")
+        return real(inst)
+
+    monkeypatch.setattr(runner, "belief_graph", counted)
+    monkeypatch.setattr(classical, "belief_graph", counted)
+    r = solve(reference_feedback_forced(), planner, encoding)
+    assert r.status.has_plan and r.cost is not None
+    assert calls.read_text().splitlines() == [str(os.getpid())]  # once, here
