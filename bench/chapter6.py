@@ -2,34 +2,31 @@
 
     .venv/bin/python bench/chapter6.py [--episodes 30] [--jobs 2] [--scheduler tcp://...]
 
-Writes bench/results/chapter6.md and chapter6.png (the raw episodes go to
-build/chapter6/episodes.jsonl). The thesis ran four experiments on the real robots
-(section 6.1) and reported qualitative notes on two (section 6.2); here each is a
-seeded Monte Carlo evaluation under the same contingencies (poorly held or missed
-pieces, a fallible user), so the notes become numbers.
+Writes bench/results/chapter6.md and chapter6.png. The episodes go to the run log
+build/chapter6/episodes.jsonl as they finish (``tamp.bench.episodes.run_episodes``), so an
+interrupted run resumes where it stopped (``--fresh`` starts over). The thesis ran four
+experiments on the real robots (section 6.1) and reported qualitative notes on two
+(section 6.2); here each is a seeded Monte Carlo evaluation under the same contingencies
+(poorly held or missed pieces, a fallible user), so the notes become numbers.
 """
 
 from __future__ import annotations
 
 import argparse
-import json
-import time
+import shutil
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from tamp.bench.episodes import (
-    EpisodeRecord,
-    EpisodeSpec,
+from tamp.bench.episode_report import (
     GroupStats,
     compare_guesses,
-    default_encoding,
-    evaluate,
     guess_table,
     stats_table,
     summarise,
     write_plots,
 )
+from tamp.bench.episodes import EpisodeRecord, EpisodeSpec, default_encoding, run_episodes
 from tamp.domain.params import FeedbackGuess, Params
 from tamp.executive.loop import ForcedFailures
 from tamp.worlds.abstract import FaultConfig
@@ -185,16 +182,19 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     ap.add_argument("--timeout", type=float, default=60.0, help="seconds per planning call")
     ap.add_argument("--out", type=Path, default=ROOT / "bench" / "results", help="results dir")
+    ap.add_argument("--fresh", action="store_true", help="discard the episodes of a former run")
     args = ap.parse_args(argv)
     cfgs = settings(args.planner, args.optimal or None)
     specs = [spec for s in cfgs for spec in specs_of(s, args.episodes, args.timeout)]
-    start = time.perf_counter()
-    records = evaluate(specs, args.jobs, args.scheduler)
-    wall = time.perf_counter() - start
-    args.out.mkdir(parents=True, exist_ok=True)
     raw = ROOT / "build" / "chapter6"
-    raw.mkdir(parents=True, exist_ok=True)
-    (raw / "episodes.jsonl").write_text("".join(json.dumps(r.to_json()) + "\n" for r in records))
+    if args.fresh:
+        shutil.rmtree(raw, ignore_errors=True)
+    done = run_episodes(specs, raw, args.jobs, args.scheduler, resume=True)
+    if done.lost:
+        print(f"{len(done.lost)} episodes could not execute; run again to retry them")
+        return 1
+    records, wall = list(done.records), done.total_wall_time_s
+    args.out.mkdir(parents=True, exist_ok=True)
     for plot in write_plots(records, raw):
         plot.replace(args.out / "chapter6.png")
     report = args.out / "chapter6.md"

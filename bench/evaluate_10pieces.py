@@ -19,14 +19,8 @@ from dataclasses import asdict
 from pathlib import Path
 
 from tamp import belief as bq
-from tamp.bench.episodes import (
-    EpisodeRecord,
-    EpisodeSpec,
-    default_encoding,
-    evaluate,
-    stats_table,
-    summarise,
-)
+from tamp.bench.episode_report import stats_table, summarise
+from tamp.bench.episodes import EpisodeRecord, EpisodeSpec, default_encoding, evaluate
 from tamp.domain.params import Params
 from tamp.worlds.abstract import FaultConfig
 

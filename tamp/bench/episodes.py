@@ -1,34 +1,48 @@
-"""Monte Carlo evaluation: many seeded episodes in the abstract world, a report, plots.
+"""Monte Carlo evaluation: many seeded episodes in the abstract world, on a run log.
 
 An episode is fully described by an ``EpisodeSpec`` (plain data, so it pickles to any
 worker); its instance comes from ``tamp.domain.generate`` with the episode's seed, and its
 world's random streams from the same seed, so a run is reproducible and two settings
 (e.g. feedback_guess ml and any) meet the same tables and users.
+
+``run_episodes`` appends each finished episode to ``OUTDIR/episodes.jsonl`` at once, on
+the same run log as ``tamp compare`` (``tamp.bench.runlog``): a killed evaluation loses
+only the episodes in flight, and ``resume`` runs only those the log lacks.
+``tamp.bench.episode_report`` turns the records into the report.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
-import re
-import statistics
+import sys
 import time
-from collections import Counter
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+from tqdm import tqdm
 
 from tamp.belief.state import without_pieces
-from tamp.bench.executors import map_values
+from tamp.bench.executors import AllowedToFork, Done, check_executors, map_unordered, map_values
+from tamp.bench.runlog import RunLog, read_runs
 from tamp.domain.generate import generate
 from tamp.domain.instance import COLOURS, Instance
 from tamp.domain.params import FeedbackGuess, Params
+from tamp.errors import TampError
 from tamp.executive.events import Episode, EpisodeSummary
 from tamp.executive.loop import ExecutiveConfig, ForcedFailures, run_episode
-from tamp.io import write_atomic
+from tamp.io import (
+    InputError,
+    OutputError,
+    check_output_dir,
+    check_writable,
+    load_json,
+    write_atomic,
+)
 from tamp.planners.registry import get_planner
 from tamp.worlds.abstract import AbstractWorld, FaultConfig
 
@@ -51,6 +65,23 @@ class EpisodeSpec:
     experiment: str = ""
     forced_failures: ForcedFailures = "thesis"
 
+    @property
+    def run_id(self) -> str:
+        """Names the episode in a run log: readable, and unique to every field of the spec."""
+        digest = hashlib.sha256(json.dumps(asdict(self), sort_keys=True).encode()).hexdigest()
+        return f"{self.planner}:{self.encoding}-s{self.seed}-{digest[:12]}"
+
+    @classmethod
+    def from_json(cls, d: dict[str, Any]) -> EpisodeSpec:
+        faults = dict(d["faults"], poor_grasp_factor=tuple(d["faults"]["poor_grasp_factor"]))
+        colours = d.get("colours")
+        return cls(
+            **{k: v for k, v in d.items() if k not in ("faults", "params", "colours")},
+            faults=FaultConfig(**faults),
+            params=Params(**d["params"]),
+            colours=None if colours is None else tuple(colours),
+        )
+
 
 @dataclass(frozen=True)
 class EpisodeRecord:
@@ -66,7 +97,19 @@ class EpisodeRecord:
         return (s.experiment, s.planner, s.encoding, s.faults.label, s.feedback_guess)
 
     def to_json(self) -> dict[str, Any]:
-        return {"spec": asdict(self.spec), "summary": asdict(self.summary)}
+        """The record as a line of the run log."""
+        return {
+            "run_id": self.spec.run_id,
+            "spec": asdict(self.spec),
+            "summary": asdict(self.summary),
+            "log": self.log,
+        }
+
+    @classmethod
+    def from_json(cls, d: dict[str, Any]) -> EpisodeRecord:
+        summary = dict(d["summary"])
+        summary["replan_reasons"] = tuple(tuple(x) for x in summary["replan_reasons"])
+        return cls(EpisodeSpec.from_json(d["spec"]), EpisodeSummary(**summary), d.get("log"))
 
 
 def default_encoding(planner: str) -> str:
@@ -150,325 +193,107 @@ def evaluate(
     return [done[i] for i in range(len(specs))]
 
 
-# ----------------------------------------------------------------------------- statistics
+# ----------------------------------------------------------------------------- the run log
+
+EPISODES_FILE = "episodes.jsonl"
+MANIFEST_FILE = "evaluation.json"  # the evaluation's wall time, summed over its calls
 
 
 @dataclass(frozen=True)
-class GroupStats:
-    """Aggregates of one (experiment, planner, encoding, faults, feedback_guess) group.
+class EpisodeRun:
+    """What ``run_episodes`` left: every record asked for (old and new), in the specs' order."""
 
-    Costs average the successful episodes only (a failed episode's cost is partial).
-    """
-
-    experiment: str
-    planner: str
-    encoding: str
-    faults: str
-    feedback_guess: str
-    episodes: int
-    successes: int
-    mean_cost: float
-    std_cost: float
-    mean_replans: float
-    mean_questions: float
-    mean_table_observations: float
-    mean_planning_s: float
-    mean_wall_s: float
-    grasp_failures: int
-    insert_failures: int
-    wrong_answers: int
-    rotation_misses: int
-    inserts: int
-    replan_reasons: tuple[tuple[str, int], ...]
-    forced_failures: int = 0
-    pose_failures: int = 0
-    insert_attempts: int = 0
-    mean_pose_risk: float = math.nan
-    decisions: int = 0
-    decisions_as_predicted: int = 0
-
-    @property
-    def success_rate(self) -> float:
-        return self.successes / self.episodes if self.episodes else math.nan
+    records: tuple[EpisodeRecord, ...]
+    ran: int  # episodes run by this call
+    reused: int  # episodes found in the log and skipped
+    lost: tuple[str, ...]  # episodes that could not execute (not logged; resume reruns them)
+    wall_time_s: float  # of this call
+    total_wall_time_s: float  # of every call that ran episodes into this log
 
 
-def _mean(xs: Iterable[float]) -> float:
-    values = list(xs)
-    return statistics.fmean(values) if values else math.nan
+def prepare_outdir(outdir: Path, resume: bool = False, force: bool = False) -> Path:
+    """Create OUTDIR and prove it writable before any episode runs; the run log's path.
+
+    A non-empty OUTDIR needs ``resume`` (go on with its log) or ``force`` (start over:
+    its log is discarded)."""
+    log = outdir / EPISODES_FILE
+    if resume:
+        if outdir.is_dir() and any(outdir.iterdir()) and not log.exists():
+            raise OutputError(str(outdir), f"cannot resume: it holds files but no {EPISODES_FILE}")
+        check_writable(outdir, directory=True)
+    else:
+        check_output_dir(outdir, force, "--resume to go on with it, --force")
+        log.unlink(missing_ok=True)
+        (outdir / MANIFEST_FILE).unlink(missing_ok=True)
+    try:
+        outdir.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise OutputError(str(outdir), f"cannot create the output directory: {e}") from None
+    return log
 
 
-def summarise(records: Sequence[EpisodeRecord]) -> list[GroupStats]:
-    groups: dict[tuple[str, str, str, str, str], list[EpisodeSummary]] = {}
-    for r in records:
-        groups.setdefault(r.group, []).append(r.summary)
-    out = []
-    for (experiment, planner, encoding, faults, guess), runs in groups.items():
-        ok = [s for s in runs if s.success]
-        costs = [s.executed_cost for s in ok]
-        attempts = sum(s.insert_attempts for s in runs)
-        out.append(
-            GroupStats(
-                experiment=experiment,
-                planner=planner,
-                encoding=encoding,
-                faults=faults,
-                feedback_guess=guess,
-                episodes=len(runs),
-                successes=len(ok),
-                mean_cost=_mean(costs),
-                std_cost=statistics.stdev(costs) if len(costs) > 1 else math.nan,
-                mean_replans=_mean(s.replans for s in runs),
-                mean_questions=_mean(s.questions for s in runs),
-                mean_table_observations=_mean(s.table_observations for s in runs),
-                mean_planning_s=_mean(s.planning_time_s for s in runs),
-                mean_wall_s=_mean(s.wall_time_s for s in runs),
-                grasp_failures=sum(s.grasp_failures for s in runs),
-                insert_failures=sum(s.insert_failures for s in runs),
-                wrong_answers=sum(s.wrong_answers for s in runs),
-                rotation_misses=sum(s.rotation_misses for s in runs),
-                inserts=sum(s.pieces for s in ok),
-                replan_reasons=tuple(
-                    sorted(sum((Counter(dict(s.replan_reasons)) for s in runs), Counter()).items())
-                ),
-                forced_failures=sum(s.forced_failures for s in runs),
-                pose_failures=sum(s.pose_failures for s in runs),
-                insert_attempts=sum(s.insert_attempts for s in runs),
-                mean_pose_risk=sum(s.pose_risk for s in runs) / attempts if attempts else math.nan,
-                decisions=sum(s.decisions for s in runs),
-                decisions_as_predicted=sum(s.decisions_as_predicted for s in runs),
-            )
-        )
-    return out
+def run_episodes(
+    specs: Sequence[EpisodeSpec],
+    outdir: Path,
+    jobs: int = 1,
+    scheduler: str | None = None,
+    resume: bool = False,
+    force: bool = False,
+    progress: bool = True,
+) -> EpisodeRun:
+    """Run the episodes ``OUTDIR/episodes.jsonl`` lacks, appending each as it finishes."""
+    start = time.perf_counter()
+    check_executors(jobs, scheduler)
+    ids = [s.run_id for s in specs]
+    if len(set(ids)) != len(ids):
+        raise TampError("the same episode is asked for twice")
+    path = prepare_outdir(outdir, resume, force)
+    wanted = set(ids)
+    done = {
+        r["run_id"]: EpisodeRecord.from_json(r) for r in read_runs(path) if r["run_id"] in wanted
+    }
+    todo = [s for s in specs if s.run_id not in done]
+    reused = len(done)
+    lost: list[str] = []
+    counts = {"success": 0, "failed": 0}
+    with RunLog(path) as log, _bar(len(todo), reused, progress) as bar:
+        for item in _execute(todo, jobs, scheduler):
+            if item.value is None:
+                lost.append(f"{item.item.run_id}: {item.error}")
+            else:
+                log.append(item.value.to_json())
+                done[item.item.run_id] = item.value
+                counts["success" if item.value.summary.success else "failed"] += 1
+            bar.set_postfix(counts, refresh=False)
+            bar.update(1)
+    records = tuple(done[i] for i in ids if i in done)
+    wall = time.perf_counter() - start
+    total = _total_wall_time(outdir) + (wall if todo else 0.0)
+    write_atomic(outdir / MANIFEST_FILE, json.dumps({"wall_time_s": round(total, 1)}) + "\n")
+    return EpisodeRun(records, len(todo) - len(lost), reused, tuple(lost), wall, total)
 
 
-@dataclass(frozen=True)
-class GuessComparison:
-    """feedback_guess ml against any on the seeds both solved, within one setting."""
-
-    experiment: str
-    planner: str
-    faults: str
-    seeds: int
-    both_succeeded: int
-    success_ml: float
-    success_any: float
-    cost_ml: float
-    cost_any: float
-    questions_ml: float
-    questions_any: float
-    replans_ml: float
-    replans_any: float
+def _total_wall_time(outdir: Path) -> float:
+    """The wall time the evaluation's earlier calls recorded (0 when there were none)."""
+    try:
+        data = load_json(outdir / MANIFEST_FILE)
+    except InputError:
+        return 0.0
+    value = data.get("wall_time_s") if isinstance(data, dict) else None
+    return float(value) if isinstance(value, int | float) else 0.0
 
 
-def compare_guesses(records: Sequence[EpisodeRecord]) -> list[GuessComparison]:
-    by: dict[tuple[str, str, str], dict[str, dict[int, EpisodeSummary]]] = {}
-    for r in records:
-        key = (r.spec.experiment, f"{r.spec.planner} ({r.spec.encoding})", r.spec.faults.label)
-        by.setdefault(key, {}).setdefault(r.spec.feedback_guess, {})[r.spec.seed] = r.summary
-    out = []
-    for (experiment, planner, faults), guesses in by.items():
-        ml, anyg = guesses.get("ml"), guesses.get("any")
-        if not ml or not anyg:
-            continue
-        seeds = sorted(set(ml) & set(anyg))
-        both = [s for s in seeds if ml[s].success and anyg[s].success]
-        out.append(
-            GuessComparison(
-                experiment=experiment,
-                planner=planner,
-                faults=faults,
-                seeds=len(seeds),
-                both_succeeded=len(both),
-                success_ml=_mean(float(ml[s].success) for s in seeds),
-                success_any=_mean(float(anyg[s].success) for s in seeds),
-                cost_ml=_mean(ml[s].executed_cost for s in both),
-                cost_any=_mean(anyg[s].executed_cost for s in both),
-                questions_ml=_mean(ml[s].questions for s in seeds),
-                questions_any=_mean(anyg[s].questions for s in seeds),
-                replans_ml=_mean(ml[s].replans for s in seeds),
-                replans_any=_mean(anyg[s].replans for s in seeds),
-            )
-        )
-    return out
+def _execute(
+    todo: Sequence[EpisodeSpec], jobs: int, scheduler: str | None
+) -> Iterator[Done[EpisodeSpec, EpisodeRecord]]:
+    # Dask workers are daemons: let them fork the planner processes (AllowedToFork).
+    work = run_spec if scheduler is None else AllowedToFork(run_spec)
+    yield from map_unordered(work, todo, jobs, scheduler)
 
 
-# ----------------------------------------------------------------------------- report
-
-
-def _f(x: float, digits: int = 2) -> str:
-    return "-" if x is None or math.isnan(x) else f"{x:.{digits}f}"
-
-
-def _setting(g: GroupStats) -> str:
-    return f"{g.planner} ({g.encoding})"
-
-
-def stats_table(stats: Sequence[GroupStats], with_experiment: bool = False) -> str:
-    """The Markdown table of a list of group statistics."""
-    head = ["planner", "faults", "guess", "episodes", "success", "mean cost (sd)", "replans",
-            "questions", "as eq. 4.22", "forced", "table obs", "planning s", "wall s",
-            "grasp fail", "insert fail", "pose miss (expected)", "wrong answers",
-            "rotation > alpha", "replan reasons"]  # fmt: skip
-    if with_experiment:
-        head.insert(0, "experiment")
-    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-    for g in stats:
-        miss = f"{g.rotation_misses}/{g.inserts}" if g.inserts else "-"
-        agree = f"{g.decisions_as_predicted}/{g.decisions}" if g.decisions else "-"
-        pose = "-"
-        if g.insert_attempts:
-            pose = (f"{g.pose_failures}/{g.insert_attempts} "
-                    f"({g.insert_attempts * g.mean_pose_risk:.1f})")  # fmt: skip
-        row = [_setting(g), g.faults, g.feedback_guess, str(g.episodes),
-               f"{100 * g.success_rate:.1f}%", f"{_f(g.mean_cost)} ({_f(g.std_cost)})",
-               _f(g.mean_replans), _f(g.mean_questions), agree, str(g.forced_failures),
-               _f(g.mean_table_observations, 1),
-               _f(g.mean_planning_s), _f(g.mean_wall_s), str(g.grasp_failures),
-               str(g.insert_failures), pose, str(g.wrong_answers), miss,
-               ", ".join(f"{k} {n}" for k, n in g.replan_reasons) or "-"]  # fmt: skip
-        if with_experiment:
-            row.insert(0, g.experiment)
-        lines.append("| " + " | ".join(row) + " |")
-    return "\n".join(lines)
-
-
-def guess_table(rows: Sequence[GuessComparison]) -> str:
-    head = ["planner", "faults", "seeds", "both solved", "success ml / any",
-            "cost ml / any (both solved)", "questions ml / any", "replans ml / any"]  # fmt: skip
-    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-    for c in rows:
-        lines.append(
-            f"| {c.planner} | {c.faults} | {c.seeds} | {c.both_succeeded} | "
-            f"{100 * c.success_ml:.1f}% / {100 * c.success_any:.1f}% | "
-            f"{_f(c.cost_ml)} / {_f(c.cost_any)} | {_f(c.questions_ml)} / "
-            f"{_f(c.questions_any)} | {_f(c.replans_ml)} / {_f(c.replans_any)} |"
-        )
-    return "\n".join(lines)
-
-
-def failures_section(records: Sequence[EpisodeRecord], limit: int = 10) -> str:
-    failed = [r for r in records if not r.summary.success]
-    if not failed:
-        return "No episode failed."
-    lines = [f"{len(failed)} episode(s) failed; the first {min(limit, len(failed))}:", ""]
-    for r in failed[:limit]:
-        lines.append(f"- {r.summary.instance} ({r.spec.planner}, {r.spec.faults.label}, "
-                     f"guess {r.spec.feedback_guess}): {r.summary.failure}")  # fmt: skip
-    return "\n".join(lines)
-
-
-def write_report(
-    records: Sequence[EpisodeRecord],
-    outdir: str | Path,
-    title: str = "Evaluation",
-    wall_time_s: float | None = None,
-    command: str | None = None,
-) -> list[Path]:
-    """Write report.md, episodes.jsonl and the plots into ``outdir``; return their paths."""
-    out = Path(outdir)
-    out.mkdir(parents=True, exist_ok=True)
-    jsonl = out / "episodes.jsonl"
-    write_atomic(jsonl, "".join(json.dumps(r.to_json()) + "\n" for r in records))
-    plots = write_plots(records, out)
-    failed = [r for r in records if r.log is not None]
-    if failed:  # each failed episode's full log, to reproduce and debug it
-        (out / "failed").mkdir(exist_ok=True)
-        for r in failed:
-            s = r.spec
-            setting = f"{s.experiment} {s.faults.label} {s.feedback_guess}".lower()
-            slug = re.sub(r"[^a-z0-9.]+", "-", setting).strip("-")
-            name = f"{r.summary.instance}-{s.planner}-{slug}"
-            write_atomic(out / "failed" / f"{name}.json", json.dumps(r.log, indent=1) + "\n")
-    report = out / "report.md"
-    write_atomic(report, render_report(records, title, wall_time_s, command, plots))
-    return [report, jsonl, *plots]
-
-
-def render_report(
-    records: Sequence[EpisodeRecord],
-    title: str,
-    wall_time_s: float | None = None,
-    command: str | None = None,
-    plots: Sequence[Path] = (),
-) -> str:
-    stats = summarise(records)
-    experiments = {g.experiment for g in stats}
-    parts = [f"# {title}", ""]
-    if command:
-        parts += [f"Command: `{command}`", ""]
-    pieces = sorted({r.summary.pieces for r in records})
-    seeds = sorted({r.spec.seed for r in records})
-    seed_range = f"{seeds[0]}..{seeds[-1]}" if seeds else "-"
-    parts.append(
-        f"{len(records)} episodes in the abstract world; pieces {pieces}; seeds {seed_range}."
-    )
-    if wall_time_s is not None:
-        parts.append(f"Wall time of the whole run: {wall_time_s:.1f} s.")
-    parts += [
-        "",
-        "Success: every piece inserted within the replanning budget. Cost: the executed "
-        "cost (spec formulas at execution time, failed actions included), over successful "
-        "episodes. Planning s: summed planner wall time per episode. Rotation > alpha: "
-        "insertions whose fused rotation estimate was off by more than alpha (eps_rot <= "
-        "eps_max bounds this rate). As eq. 4.22: identity decisions (ask, or insert without "
-        "asking) that agree with eq. 4.22 on the live belief. Forced: forced failures "
-        "(thesis 4.3.4). Pose miss: insertions of the right shape that missed on pose (with "
-        "the pose-error model), against the number 1 - (1 - eps_rot)(1 - eps_xyz) predicts.",
-        "",
-        stats_table(stats, with_experiment=len(experiments) > 1 or "" not in experiments),
-        "",
-    ]
-    guesses = compare_guesses(records)
-    if guesses:
-        parts += ["## feedback_guess ml versus any (same seeds)", "", guess_table(guesses), ""]
-    parts += ["## Failures", "", failures_section(records), ""]
-    if any(r.log is not None for r in records):
-        parts += ["The event log of each failed episode is in `failed/`.", ""]
-    if plots:
-        parts += ["## Plots", ""] + [f"![{p.stem}]({p.name})" for p in plots] + [""]
-    return "\n".join(parts)
-
-
-def write_plots(records: Sequence[EpisodeRecord], outdir: Path) -> list[Path]:
-    """summary.png: success, cost, replans and questions per group (Agg backend).
-
-    One row per group, labelled by what varies between the groups.
-    """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    stats = summarise(records)
-    if not stats:
-        return []
-    parts = [(g.experiment, _setting(g), g.faults, f"guess {g.feedback_guess}") for g in stats]
-    varying = [i for i in range(4) if len({p[i] for p in parts}) > 1] or [1]
-    labels = [", ".join(p[i] for i in varying) for p in parts]
-    groups: dict[tuple[str, str, str, str, str], list[EpisodeSummary]] = {}
-    for r in records:
-        groups.setdefault(r.group, []).append(r.summary)
-    runs = list(groups.values())
-    y = np.arange(len(stats))[::-1]  # the first group on top
-    fig, axes = plt.subplots(
-        1, 4, figsize=(18, 1.2 + 0.32 * len(stats)), sharey=True, constrained_layout=True
-    )
-    axes[0].barh(y, [100 * g.success_rate for g in stats], color="tab:green")
-    axes[0].set_xlabel("success rate (%)")
-    axes[0].set_xlim(0, 105)
-    costs = [[s.executed_cost for s in rs if s.success] or [math.nan] for rs in runs]
-    axes[1].boxplot(costs, positions=y, orientation="horizontal", widths=0.6)
-    axes[1].set_xlabel("executed cost (successes)")
-    for ax, key, name in ((axes[2], "replans", "replans"), (axes[3], "questions", "questions")):
-        values = [[getattr(s, key) for s in rs] for rs in runs]
-        sem = [float(np.std(v)) / math.sqrt(len(v)) for v in values]
-        ax.barh(y, [_mean(v) for v in values], xerr=sem, capsize=2)
-        ax.set_xlabel(f"{name} / episode (mean, s.e.)")
-        ax.set_xlim(left=0)
-    axes[0].set_yticks(y, labels, fontsize=8)
-    for ax in axes:
-        ax.grid(axis="x", alpha=0.3)
-    path = outdir / "summary.png"
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-    return [path]
+def _bar(total: int, reused: int, progress: bool) -> tqdm[Any]:
+    desc = "episodes" + (f" ({reused} done before)" if reused else "")
+    return tqdm(
+        total=total, desc=desc, unit="ep", disable=not progress, file=sys.stderr,
+        dynamic_ncols=True,
+    )  # fmt: skip

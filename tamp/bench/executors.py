@@ -132,7 +132,7 @@ def _done(item: T, fut: Any) -> Done[T, Any]:
 
 
 @dataclass(frozen=True)
-class _AllowedToFork(Generic[T, R]):
+class AllowedToFork(Generic[T, R]):
     """A Dask task. Dask workers run as daemons, which may not start children, but the
     planner runner forks one per call (and kills that child's process group itself)."""
 
@@ -141,6 +141,14 @@ class _AllowedToFork(Generic[T, R]):
     def __call__(self, item: T) -> R:
         mp.current_process()._config["daemon"] = False  # type: ignore[attr-defined]
         return self.fn(item)
+
+
+def check_executors(jobs: int, scheduler: str | None) -> None:
+    """The executor options of ``tamp evaluate``, checked before any work starts."""
+    if jobs < 1:
+        raise TampError(f"--jobs must be at least 1, got {jobs}")
+    if scheduler is not None and not scheduler.startswith("tcp://"):
+        raise TampError(f"--scheduler must look like tcp://HOST:PORT, got {scheduler!r}")
 
 
 def map_values(
@@ -155,11 +163,8 @@ def map_values(
     ``fn`` and the items must pickle (a module-level function and plain data) unless
     jobs = 1. A progress bar with counts is shown when ``progress_desc`` is given.
     """
-    if jobs < 1:
-        raise TampError(f"--jobs must be at least 1, got {jobs}")
-    if scheduler is not None and not scheduler.startswith("tcp://"):
-        raise TampError(f"--scheduler must look like tcp://HOST:PORT, got {scheduler!r}")
-    work: Callable[[T], R] = fn if scheduler is None else _AllowedToFork(fn)
+    check_executors(jobs, scheduler)
+    work: Callable[[T], R] = fn if scheduler is None else AllowedToFork(fn)
     bar = tqdm(total=len(items), desc=progress_desc, unit="ep", disable=progress_desc is None)
     try:
         for done in map_unordered(work, items, jobs, scheduler):

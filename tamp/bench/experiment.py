@@ -1,28 +1,28 @@
 """Run a suite: every (planner, encoding, instance) once, isolated, never losing a result.
 
-Each finished run is appended to ``OUTDIR/runs.jsonl`` at once (flushed and fsynced),
-so killing the experiment loses at most the runs in flight; ``resume`` skips the runs
-already there. A planner that cannot take an encoding is not run on it: the pair is
-listed in ``Plan.skipped`` (the report's capability table), not recorded as a failure.
+Each finished run is appended to ``OUTDIR/runs.jsonl`` at once (``tamp.bench.runlog``,
+the log ``tamp evaluate`` keeps too), so killing the experiment loses at most the runs in
+flight; ``resume`` skips the runs already there. A planner that cannot take an encoding
+is not run on it: the pair is listed in ``Plan.skipped`` (the report's capability table),
+not recorded as a failure.
 """
 
 from __future__ import annotations
 
-import contextlib
 import datetime as dt
 import json
-import os
 import socket
 import sys
 import time
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, TextIO
+from typing import Any
 
 from tqdm import tqdm
 
 from tamp.bench.executors import Done, map_unordered
+from tamp.bench.runlog import RunLog, read_runs
 from tamp.bench.suite import DOMAIN, Point, Suite, SuiteError
 from tamp.domain.instance import dumps, loads
 from tamp.errors import TampError
@@ -207,71 +207,6 @@ def make_record(
         "host": host or socket.gethostname(),
         "finished_at": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
     }
-
-
-# ----------------------------------------------------------------------------- the log
-
-
-def read_runs(path: Path) -> list[dict[str, Any]]:
-    """The records of a runs file; a torn last line (a kill mid-write) is dropped."""
-    if not path.exists():
-        return []
-    out: list[dict[str, Any]] = []
-    seen: set[str] = set()
-    for line in path.read_text().splitlines():
-        try:
-            rec = json.loads(line)
-        except json.JSONDecodeError:
-            continue
-        if isinstance(rec, dict) and "run_id" in rec and rec["run_id"] not in seen:
-            seen.add(rec["run_id"])
-            out.append(rec)
-    return out
-
-
-def _repair_tail(path: Path) -> None:
-    """Cut a torn last line, so the next append starts on a line of its own."""
-    if not path.exists():
-        return
-    data = path.read_bytes()
-    if data and not data.endswith(b"\n"):
-        with path.open("r+b") as f:
-            f.truncate(data.rfind(b"\n") + 1)
-            f.flush()
-            os.fsync(f.fileno())
-
-
-class RunLog:
-    """Append-only JSON lines; every append is flushed and fsynced before it returns."""
-
-    def __init__(self, path: Path) -> None:
-        self.path = path
-        _repair_tail(path)
-        self._file: TextIO = path.open("a", encoding="utf-8")
-        _fsync_dir(path.parent)
-
-    def append(self, record: dict[str, Any]) -> None:
-        self._file.write(json.dumps(record, separators=(",", ":")) + "\n")
-        self._file.flush()
-        os.fsync(self._file.fileno())
-
-    def close(self) -> None:
-        self._file.close()
-
-    def __enter__(self) -> RunLog:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()
-
-
-def _fsync_dir(path: Path) -> None:
-    with contextlib.suppress(OSError):
-        fd = os.open(path, os.O_RDONLY)
-        try:
-            os.fsync(fd)
-        finally:
-            os.close(fd)
 
 
 # ----------------------------------------------------------------------------- experiment

@@ -7,7 +7,6 @@ import itertools
 import json
 import shlex
 import sys
-import time
 from pathlib import Path
 
 from tamp.cli.common import (
@@ -28,7 +27,7 @@ from tamp.cli.common import (
     words,
 )
 from tamp.errors import TampError
-from tamp.io import check_output_dir, check_writable, write_atomic
+from tamp.io import check_writable, write_atomic
 
 
 def _add_common(p: argparse.ArgumentParser, many: bool) -> None:
@@ -190,8 +189,12 @@ def add_evaluate_parser(subparsers: SubParsers) -> argparse.ArgumentParser:
         help="Monte Carlo evaluation of the executive over many seeded episodes",
         description="Run seeded episodes in the abstract world for every planner, fault "
         "setting and feedback guess (the cartesian product of the lists given), in "
-        "parallel, and write report.md (Markdown tables), summary.png and episodes.jsonl "
-        "into OUTDIR. Episode seeds are SEED..SEED+E-1, the same for every setting.",
+        "parallel. Each episode is appended to OUTDIR/episodes.jsonl as it finishes (as "
+        "tamp compare's runs.jsonl), so a killed evaluation goes on with --resume; then "
+        "report.md (Markdown tables) and summary.png are written into OUTDIR. Episode seeds "
+        "are SEED..SEED+E-1, the same for every setting. Exit code 0: done (failed "
+        "episodes are results); 1: some episodes could not execute (rerun with --resume); "
+        "2: bad input.",
     )
     e.add_argument("--pieces", type=int_in(1, 10), required=True, help="pieces per episode (1..10)")
     e.add_argument(
@@ -215,22 +218,24 @@ def add_evaluate_parser(subparsers: SubParsers) -> argparse.ArgumentParser:
     e.add_argument("--title", default=None, help="report title (default: derived)")
     e.add_argument(
         "-o", "--output", type=Path, required=True,
-        help="output directory (must be new or empty unless --force)",
+        help="output directory (created; must be empty unless --resume or --force)",
     )  # fmt: skip
-    e.add_argument("--force", action="store_true", help="write into a non-empty OUTDIR")
+    e.add_argument(
+        "--resume", action="store_true",
+        help="keep OUTDIR/episodes.jsonl and run only the episodes it lacks",
+    )  # fmt: skip
+    e.add_argument(
+        "--force", action="store_true",
+        help="start over in a non-empty OUTDIR (its episodes.jsonl is discarded)",
+    )  # fmt: skip
+    e.add_argument("--no-progress", action="store_true", help="no progress bar")
     e.set_defaults(run=run_evaluate)
     return e
 
 
 def run_evaluate(args: argparse.Namespace) -> int:
-    from tamp.bench.episodes import (
-        EpisodeSpec,
-        default_encoding,
-        evaluate,
-        stats_table,
-        summarise,
-        write_report,
-    )
+    from tamp.bench.episode_report import stats_table, summarise, write_report
+    from tamp.bench.episodes import EPISODES_FILE, EpisodeSpec, default_encoding, run_episodes
     from tamp.planners.registry import get_planner
     from tamp.worlds.abstract import FaultConfig
 
@@ -238,7 +243,6 @@ def run_evaluate(args: argparse.Namespace) -> int:
         raise TampError(f"--episodes must be at least 1, got {args.episodes}")
     if args.seed + args.episodes - 1 > MAX_SEED:
         raise TampError(f"--seed {args.seed} + --episodes {args.episodes} pass seed {MAX_SEED}")
-    check_output_dir(args.output, args.force)  # before the episodes, not after them
     planners = []
     for item in args.planners:
         name, _, encoding = item.partition(":")
@@ -272,16 +276,33 @@ def run_evaluate(args: argparse.Namespace) -> int:
         for (name, encoding), f, guess in itertools.product(planners, faults, args.feedback_guess)
         for seed in range(args.seed, args.seed + args.episodes)
     ]
-    start = time.perf_counter()
-    records = evaluate(specs, args.jobs, args.scheduler)
-    wall = time.perf_counter() - start
+    if args.resume and args.force:
+        raise TampError("give --resume or --force, not both")
+    run = run_episodes(
+        specs,
+        args.output,
+        args.jobs,
+        args.scheduler,
+        resume=args.resume,
+        force=args.force,
+        progress=not args.no_progress,
+    )
+    records, wall = run.records, run.total_wall_time_s
     what = "one piece per colour" if args.one_per_colour else f"{args.pieces} pieces"
     title = args.title or f"Evaluation: {what}, {args.episodes} episodes per setting"
     from_cli = bool(sys.argv) and Path(sys.argv[0]).name == "tamp"
     command = "tamp " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if from_cli else None
     paths = write_report(records, args.output, title, wall, command)
     print(stats_table(summarise(records)))
-    print(f"\n{len(records)} episodes in {wall:.1f} s")
-    for path in paths:
+    print(
+        f"\n{run.ran} episodes done, {run.reused} reused, in {run.wall_time_s:.1f} s "
+        f"({len(records)} episodes, {wall:.1f} s in all)"
+    )
+    for path in (args.output / EPISODES_FILE, *paths):
         print(f"wrote {path}")
+    if run.lost:
+        print(f"{len(run.lost)} episodes could not execute; rerun with --resume:", file=sys.stderr)
+        for line in run.lost[:10]:
+            print(f"  {line}", file=sys.stderr)
+        return EXIT_FAILED
     return EXIT_OK  # failed episodes are results, reported above

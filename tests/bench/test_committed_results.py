@@ -16,7 +16,8 @@ from types import ModuleType
 
 import pytest
 
-from tamp.bench.episodes import evaluate, run_spec, stats_table, summarise
+from tamp.bench.episode_report import stats_table, summarise
+from tamp.bench.episodes import evaluate, run_spec
 from tamp.domain.examples import example
 from tamp.domain.generate import generate
 from tamp.planners.runner import solve

@@ -1,26 +1,36 @@
-"""Monte Carlo evaluation: parallel map, seeded episodes, report, plots and the CLI."""
+"""Monte Carlo evaluation: parallel map, seeded episodes on a resumable run log, report,
+plots and the CLI."""
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
+import os
+import signal
+import subprocess
+import sys
+import time
 from dataclasses import asdict
 from pathlib import Path
 
+import psutil
 import pytest
 
+from tamp.bench.episode_report import compare_guesses, render_report, summarise, write_report
 from tamp.bench.episodes import (
+    EPISODES_FILE,
     EpisodeRecord,
     EpisodeSpec,
-    compare_guesses,
     evaluate,
     make_instance,
-    render_report,
-    summarise,
-    write_report,
+    run_episodes,
 )
 from tamp.bench.executors import map_values
+from tamp.bench.runlog import read_runs
 from tamp.cli.episodes import add_evaluate_parser, add_run_parser, run_evaluate, run_run
+from tamp.errors import TampError
+from tamp.io import OutputError
 from tamp.worlds.abstract import FaultConfig
 
 TIMING = ("planning_time_s", "wall_time_s")
@@ -81,14 +91,54 @@ def test_report_statistics_and_the_guess_comparison() -> None:
     assert "| planner |" in text and "ml versus any" in text and "budget" in text
 
 
-def test_write_report_writes_markdown_jsonl_and_a_plot(tmp_path: Path) -> None:
+def test_write_report_writes_markdown_and_a_plot(tmp_path: Path) -> None:
     records = [_fake(s, "ml", True, 10.0 + s) for s in range(3)]
     paths = write_report(records, tmp_path, "T", wall_time_s=1.0)
     names = {p.name for p in paths}
-    assert names == {"report.md", "episodes.jsonl", "summary.png"}
-    lines = (tmp_path / "episodes.jsonl").read_text().splitlines()
-    assert len(lines) == 3 and json.loads(lines[0])["summary"]["executed_cost"] == 10.0
+    assert names == {"report.md", "summary.png"}
+    assert "Wall time of the whole run: 1.0 s" in (tmp_path / "report.md").read_text()
     assert (tmp_path / "summary.png").stat().st_size > 1000
+
+
+def test_a_record_reads_back_from_its_run_log_line() -> None:
+    spec = EpisodeSpec(
+        pieces=2, seed=4, faults=FaultConfig(wrong_answer_rate=0.1, poor_grasp_factor=(0.3, 0.4)),
+        colours=("red", "blue"),
+    )  # fmt: skip
+    record = EpisodeRecord(spec, _fake(4, "ml", True, 11.0).summary, {"summary": {}})
+    line = json.loads(json.dumps(record.to_json()))
+    assert line["run_id"] == spec.run_id and EpisodeRecord.from_json(line) == record
+    assert spec.run_id != EpisodeSpec(pieces=2, seed=4).run_id  # every field counts
+
+
+def test_run_episodes_appends_each_episode_and_resume_runs_only_the_missing(
+    tmp_path: Path,
+) -> None:
+    specs = [EpisodeSpec(pieces=1, seed=s) for s in (1, 2, 3)]
+    first = run_episodes(specs[:2], tmp_path, progress=False)
+    assert (first.ran, first.reused, first.lost) == (2, 0, ())
+    log = tmp_path / EPISODES_FILE
+    before = log.read_text()
+    assert [r["run_id"] for r in read_runs(log)] == [s.run_id for s in specs[:2]]
+    with pytest.raises(OutputError, match="--resume"):
+        run_episodes(specs, tmp_path, progress=False)
+    again = run_episodes(specs, tmp_path, resume=True, progress=False)
+    assert (again.ran, again.reused) == (1, 2)
+    assert log.read_text().startswith(before) and len(read_runs(log)) == 3
+    assert [r.spec for r in again.records] == specs
+    assert again.records[:2] == first.records  # read back, not rerun
+    assert again.total_wall_time_s >= first.total_wall_time_s
+    fresh = run_episodes(specs[:1], tmp_path, force=True, progress=False)
+    assert fresh.ran == 1 and len(read_runs(log)) == 1
+    with pytest.raises(TampError, match="twice"):
+        run_episodes(specs[:1] * 2, tmp_path / "other", progress=False)
+
+
+def test_resume_refuses_a_folder_that_is_not_an_evaluation(tmp_path: Path) -> None:
+    (tmp_path / "notes.txt").write_text("mine")
+    with pytest.raises(OutputError, match="cannot resume"):
+        run_episodes([EpisodeSpec(pieces=1, seed=1)], tmp_path, resume=True, progress=False)
+    assert not (tmp_path / EPISODES_FILE).exists()
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -114,24 +164,13 @@ def test_tamp_run_prints_a_timeline_and_writes_the_log(
 
 
 def test_tamp_evaluate_writes_its_report(tmp_path: Path) -> None:
-    args = _parser().parse_args(
-        [
-            "evaluate",
-            "--pieces",
-            "1",
-            "--episodes",
-            "2",
-            "--wrong-answer-rate",
-            "0,0.5",
-            "--jobs",
-            "2",
-            "-o",
-            str(tmp_path),
-        ]
-    )
-    assert run_evaluate(args) == 0
+    argv = ["evaluate", "--pieces", "1", "--episodes", "2", "--wrong-answer-rate", "0,0.5",
+            "--jobs", "2", "-o", str(tmp_path), "--no-progress"]  # fmt: skip
+    assert run_evaluate(_parser().parse_args(argv)) == 0
     report = (tmp_path / "report.md").read_text()
     assert "wrong 0.5" in report and "wrong 0," in report
+    assert len((tmp_path / "episodes.jsonl").read_text().splitlines()) == 4
+    assert run_evaluate(_parser().parse_args([*argv, "--resume"])) == 0  # nothing left to run
     assert len((tmp_path / "episodes.jsonl").read_text().splitlines()) == 4
 
 
@@ -140,8 +179,47 @@ def test_a_failed_episode_keeps_its_log_and_the_instance_it_could_not_plan(
 ) -> None:
     spec = EpisodeSpec(pieces=1, seed=1, planner="fast-downward", max_replans=0,
                        faults=FaultConfig(grasp_failure_rate=1.0))  # fmt: skip
-    (record,) = evaluate([spec], progress=False)
+    (record,) = run_episodes([spec], tmp_path, progress=False).records
     assert not record.summary.success and record.log is not None
+    (line,) = read_runs(tmp_path / EPISODES_FILE)
+    assert line["log"] == json.loads(json.dumps(record.log))  # a resumed report has it too
     write_report([record], tmp_path)
     (log,) = (tmp_path / "failed").iterdir()
     assert json.loads(log.read_text())["summary"]["failure"].startswith("replanning budget")
+
+
+def test_evaluate_resumes_after_sigkill_losing_and_duplicating_nothing(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "tamp", "evaluate", "--pieces", "1", "--episodes", "4",
+           "-o", str(out), "--no-progress"]  # fmt: skip
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    log = out / EPISODES_FILE
+    deadline = time.monotonic() + 90
+    family: list[psutil.Process] = []
+    while time.monotonic() < deadline:
+        with contextlib.suppress(psutil.Error):
+            family = psutil.Process(proc.pid).children(recursive=True)
+        if log.exists() and log.read_text().count("\n") >= 1:
+            break
+        time.sleep(0.02)
+    else:
+        proc.kill()
+        pytest.fail("the evaluation did not record an episode in time")
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    for p in family:  # the planner children, orphaned by the kill
+        with contextlib.suppress(psutil.Error):
+            p.kill()
+    before = log.read_text()
+    done_before = len(read_runs(log))
+    assert 1 <= done_before < 4
+
+    resumed = subprocess.run([*cmd, "--resume"], capture_output=True, text=True, timeout=180)
+    assert resumed.returncode == 0, resumed.stderr
+    after = log.read_text()
+    complete = [line for line in before.splitlines(keepends=True) if line.endswith("\n")]
+    assert after.startswith("".join(complete))  # nothing finished before was touched
+    ids = [json.loads(line)["run_id"] for line in after.splitlines()]
+    assert len(ids) == len(set(ids)) == 4
+    assert f"{4 - done_before} episodes done, {done_before} reused" in resumed.stdout
+    assert "4 episodes in the abstract world" in (out / "report.md").read_text()

@@ -19,13 +19,12 @@ import pytest
 from tamp.bench.experiment import (
     RUNS_FILE,
     Job,
-    RunLog,
     Settings,
     plan_runs,
-    read_runs,
     run_experiment,
     run_job,
 )
+from tamp.bench.runlog import read_runs
 from tamp.bench.suite import Point, SuiteError, load_suite, parse_suite
 from tamp.domain.instance import dumps
 from tamp.planners.results import Status
@@ -126,17 +125,6 @@ def test_unsupported_pairs_are_not_run(tmp_path: Path) -> None:
     assert [(p, e) for p, e, _ in plan.skipped] == [("aries", "classical")]
     with pytest.raises(SuiteError, match="no chosen planner takes"):
         plan_runs(_settings(tmp_path, planners=("aries",), encodings=("classical",)))
-
-
-def test_run_log_survives_a_torn_line(tmp_path: Path) -> None:
-    path = tmp_path / RUNS_FILE
-    path.write_text('{"run_id": "a"}\n{"run_id": "b"}\n{"run_id": "c", "sta')
-    assert [r["run_id"] for r in read_runs(path)] == ["a", "b"]
-    with RunLog(path) as log:
-        log.append({"run_id": "c"})
-        log.append({"run_id": "a"})  # a duplicate line is read once
-    assert [r["run_id"] for r in read_runs(path)] == ["a", "b", "c"]
-    assert path.read_text().count("\n") == 4
 
 
 def test_resume_after_sigkill_loses_and_duplicates_nothing(tmp_path: Path) -> None:
