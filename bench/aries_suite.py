@@ -1,39 +1,67 @@
 """aries-opt on the HTN encoding against fast-downward-opt on a seeded suite (issue 3).
 
-    python bench/aries_suite.py [--instances 30] [--timeout 60]
+    python bench/aries_suite.py [--instances 30] [--timeout 60] [--jobs N] [--resume]
 
-Instances of 1 to 3 pieces (seeded); aries-opt gets 60 s each. Reports how many it
-solves and whether every solved cost equals fast-downward-opt's optimum (1e-3).
+Instances of 1 to 3 pieces (seeded: ``generate(1 + i % 3, 1000 + i)``); each planner gets
+60 s a run. A suite run by the harness of ``tamp compare`` (``tamp.bench.experiment``: each
+run isolated, appended to build/bench-aries/runs.jsonl as it finishes, so ``--resume``
+goes on with an interrupted benchmark; by default it measures afresh). Reports how many
+aries-opt solves and whether every solved cost equals fast-downward-opt's optimum (1e-3).
 """
 
 from __future__ import annotations
 
 import argparse
-import time
+import shutil
 from pathlib import Path
 
-from tqdm import tqdm
+from tamp.bench.experiment import Settings, run_experiment
+from tamp.bench.suite import Point, Suite
 
-from tamp.domain.generate import generate
-from tamp.planners.runner import solve
+ROOT = Path(__file__).resolve().parents[1]
+RUNS = ROOT / "build" / "bench-aries"
 
 
-def main() -> None:
+def suite(instances: int, timeout: float) -> Suite:
+    """fast-downward-opt takes only the classical encoding, aries-opt only the HTN."""
+    return Suite(
+        source="bench/aries_suite.py",
+        name="aries-opt",
+        description="aries-opt (HTN) versus fast-downward-opt (classical)",
+        points=tuple(Point.generated(1 + i % 3, 1000 + i) for i in range(instances)),
+        planners=("fast-downward-opt", "aries-opt"),
+        encodings=("classical", "htn"),
+        timeout=timeout,
+        memory_mb=None,
+    )
+
+
+def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--instances", type=int, default=30, help="suite size")
-    parser.add_argument("--timeout", type=float, default=60.0, help="seconds per aries-opt run")
-    parser.add_argument("-o", "--output", type=Path, default=Path("bench/results/aries-opt.md"))
+    parser.add_argument("--timeout", type=float, default=60.0, help="seconds per run")
+    parser.add_argument("--jobs", type=int, default=1, help="runs at once (default 1)")
+    parser.add_argument("--resume", action="store_true", help="go on with an interrupted run")
+    parser.add_argument("-o", "--output", type=Path, default=ROOT / "bench/results/aries-opt.md")
     args = parser.parse_args()
-    rows = []
-    start = time.perf_counter()
-    for i in tqdm(range(args.instances), desc="aries-opt suite"):
-        inst = generate(1 + i % 3, 1000 + i)
-        ref = solve(inst, "fast-downward-opt", timeout=args.timeout)
-        ar = solve(inst, "aries-opt", "htn", timeout=args.timeout)
-        rows.append((inst.name, inst.n, ref, ar))
-    total = time.perf_counter() - start
-    solved = [r for r in rows if r[3].status.value == "optimal"]
-    equal = [r for r in solved if abs(r[3].cost - r[2].cost) <= 1e-3]  # type: ignore[operator]
+    if not args.resume:  # a benchmark measures afresh unless told to go on
+        shutil.rmtree(RUNS, ignore_errors=True)
+    s = suite(args.instances, args.timeout)
+    settings = Settings(
+        suite=s, planners=s.planners, encodings=s.encodings, timeout=s.timeout,
+        memory_mb=None, outdir=RUNS, jobs=args.jobs, resume=True,
+    )  # fmt: skip
+    outcome = run_experiment(settings)
+    if outcome.lost:
+        print(f"{len(outcome.lost)} runs could not execute; run again to retry them")
+        return 1
+    by_problem: dict[str, dict[str, dict]] = {}
+    for r in outcome.records:
+        by_problem.setdefault(r["problem"], {})[r["planner"]] = r
+    rows = [(p["fast-downward-opt"], p["aries-opt"]) for p in by_problem.values()]
+    total = outcome.manifest.get("wall_time_s", outcome.wall_time_s)
+    solved = [(ref, ar) for ref, ar in rows if ar["status"] == "optimal"]
+    equal = [(ref, ar) for ref, ar in solved if abs(ar["cost"] - ref["cost"]) <= 1e-3]
     lines = [
         "# aries-opt (HTN) versus fast-downward-opt (classical)",
         "",
@@ -45,16 +73,18 @@ def main() -> None:
         "| instance | pieces | fd-opt cost | fd-opt s | aries-opt status | cost | s |",
         "|---|---|---|---|---|---|---|",
     ]
-    for name, n, ref, ar in rows:
-        cost = "-" if ar.cost is None else f"{ar.cost:.4f}"
+    for ref, ar in rows:
+        name = f"gen-n{ref['pieces']}-s{ref['seed']}"  # generate's own name of the instance
+        cost = "-" if ar["cost"] is None else f"{ar['cost']:.4f}"
         lines.append(
-            f"| {name} | {n} | {ref.cost:.4f} | {ref.wall_time_s:.1f} | {ar.status.value} | "
-            f"{cost} | {ar.wall_time_s:.1f} |"
+            f"| {name} | {ref['pieces']} | {ref['cost']:.4f} | {ref['wall_time_s']:.1f} | "
+            f"{ar['status']} | {cost} | {ar['wall_time_s']:.1f} |"
         )
     args.output.parent.mkdir(parents=True, exist_ok=True)
     args.output.write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

@@ -3,8 +3,8 @@
     .venv/bin/python bench/chapter6.py [--episodes 30] [--jobs 2] [--scheduler tcp://...]
 
 Writes bench/results/chapter6.md and chapter6.png. The episodes go to the run log
-build/chapter6/episodes.jsonl as they finish (``tamp.bench.episodes.run_episodes``), so an
-interrupted run resumes where it stopped (``--fresh`` starts over). The thesis ran four
+build/chapter6/episodes.jsonl as they finish (``tamp.bench.episodes.run_episodes``), so
+``--resume`` goes on with an interrupted run (by default it starts over). The thesis ran four
 experiments on the real robots (section 6.1) and reported qualitative notes on two
 (section 6.2); here each is a seeded Monte Carlo evaluation under the same contingencies
 (poorly held or missed pieces, a fallible user), so the notes become numbers.
@@ -182,12 +182,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     ap.add_argument("--timeout", type=float, default=60.0, help="seconds per planning call")
     ap.add_argument("--out", type=Path, default=ROOT / "bench" / "results", help="results dir")
-    ap.add_argument("--fresh", action="store_true", help="discard the episodes of a former run")
+    ap.add_argument(
+        "--resume", action="store_true", help="go on with an interrupted run's episodes"
+    )
     args = ap.parse_args(argv)
     cfgs = settings(args.planner, args.optimal or None)
     specs = [spec for s in cfgs for spec in specs_of(s, args.episodes, args.timeout)]
     raw = ROOT / "build" / "chapter6"
-    if args.fresh:
+    if not args.resume:  # a benchmark measures afresh unless told to go on
         shutil.rmtree(raw, ignore_errors=True)
     done = run_episodes(specs, raw, args.jobs, args.scheduler, resume=True)
     if done.lost:

@@ -1,24 +1,26 @@
 """Benchmark of the native HTN engine against the other optimal planners (issue 4).
 
-    python bench/htn_engine.py [--timeout S] [--sizes 1,2,4,6,8,10] [--seeds 5]
+    python bench/htn_engine.py [--timeout S] [--sizes 1,2,4,6,8,10] [--seeds 5] [--jobs N]
 
-For each size and seed one generated instance; each planner runs isolated, and we
-record the engine's own solve time (engine_internal_time) and the whole path from
-Instance to validated plan (encoding, solving, validation), with the validated cost.
-Medians over the seeds that solved; ratios to tamp-htn side by side.
+For each size and seed one generated instance (``generate(n, 100 + seed)``); a suite run
+by the harness of ``tamp compare`` (``tamp.bench.experiment``: each run isolated, appended
+to build/bench-htn-engine/runs.jsonl as it finishes, so ``--resume`` goes on with an
+interrupted benchmark; by default it measures afresh). We record the engine's own solve
+time (engine_internal_time) and the whole path from Instance to validated plan (encoding,
+solving, validation), with the validated cost. Medians over the seeds that solved; ratios
+to tamp-htn side by side.
 """
 
 from __future__ import annotations
 
 import argparse
+import shutil
 import statistics
-import time
 from pathlib import Path
 
-from tqdm import tqdm
-
-from tamp.domain.generate import generate
-from tamp.planners.runner import solve
+from tamp.bench.experiment import Settings, run_experiment
+from tamp.bench.suite import Point, Suite
+from tamp.planners.results import Status
 
 PLANNERS = (
     ("tamp-htn", "htn"),
@@ -26,6 +28,8 @@ PLANNERS = (
     ("fast-downward-opt", "classical"),
     ("fast-downward", "classical"),
 )
+ROOT = Path(__file__).resolve().parents[1]
+RUNS = ROOT / "build" / "bench-htn-engine"
 
 
 def _median(xs: list[float]) -> float | None:
@@ -36,26 +40,51 @@ def _fmt(x: float | None, digits: int = 3) -> str:
     return "-" if x is None else f"{x:.{digits}f}"
 
 
-def main() -> None:
+def suite(sizes: list[int], seeds: int, timeout: float) -> Suite:
+    """Each planner takes one encoding, so planners x encodings is exactly ``PLANNERS``."""
+    return Suite(
+        source="bench/htn_engine.py",
+        name="htn-engine",
+        description="the native HTN engine against the other optimal planners",
+        points=tuple(Point.generated(n, 100 + seed) for n in sizes for seed in range(seeds)),
+        planners=tuple(p for p, _ in PLANNERS),
+        encodings=("htn", "classical"),
+        timeout=timeout,
+        memory_mb=None,
+    )
+
+
+def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--timeout", type=float, default=60.0, help="seconds per run")
     parser.add_argument("--sizes", default="1,2,4,6,8,10", help="comma-separated piece counts")
     parser.add_argument("--seeds", type=int, default=5, help="instances per size")
-    parser.add_argument("-o", "--output", type=Path, default=Path("bench/results/htn-engine.md"))
+    parser.add_argument("--jobs", type=int, default=1, help="runs at once (default 1)")
+    parser.add_argument("--resume", action="store_true", help="go on with an interrupted run")
+    parser.add_argument("-o", "--output", type=Path, default=ROOT / "bench/results/htn-engine.md")
     args = parser.parse_args()
     sizes = [int(s) for s in args.sizes.split(",")]
-    jobs = [(n, seed, p, e) for n in sizes for seed in range(args.seeds) for p, e in PLANNERS]
+    if not args.resume:  # a benchmark measures afresh unless told to go on
+        shutil.rmtree(RUNS, ignore_errors=True)
+    s = suite(sizes, args.seeds, args.timeout)
+    settings = Settings(
+        suite=s, planners=s.planners, encodings=s.encodings, timeout=s.timeout,
+        memory_mb=None, outdir=RUNS, jobs=args.jobs, resume=True,
+    )  # fmt: skip
+    outcome = run_experiment(settings)
+    if outcome.lost:
+        print(f"{len(outcome.lost)} runs could not execute; run again to retry them")
+        return 1
     results: dict[tuple[int, str], list[tuple[float, float, float]]] = {}
     costs: dict[tuple[int, int], dict[str, float]] = {}
-    start = time.perf_counter()
-    for n, seed, planner, encoding in tqdm(jobs, desc="htn engine benchmark"):
-        r = solve(generate(n, 100 + seed), planner, encoding, timeout=args.timeout)
+    for r in outcome.records:
+        n, planner = r["pieces"], r["planner"]
         results.setdefault((n, planner), [])
-        if r.status.has_plan and r.cost is not None:
-            engine = r.engine_time_s if r.engine_time_s is not None else r.wall_time_s
-            results[(n, planner)].append((engine, r.wall_time_s, r.cost))
-            costs.setdefault((n, seed), {})[planner] = r.cost
-    total = time.perf_counter() - start
+        if Status(r["status"]).has_plan and r["cost"] is not None:
+            engine = r["engine_time_s"] if r["engine_time_s"] is not None else r["wall_time_s"]
+            results[(n, planner)].append((engine, r["wall_time_s"], r["cost"]))
+            costs.setdefault((n, r["seed"] - 100), {})[planner] = r["cost"]
+    total = outcome.manifest.get("wall_time_s", outcome.wall_time_s)
     lines = [
         "# Native HTN engine benchmark",
         "",
@@ -90,7 +119,8 @@ def main() -> None:
     args.output.parent.mkdir(parents=True, exist_ok=True)
     args.output.write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

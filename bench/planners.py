@@ -1,47 +1,71 @@
 """Every registered planner on the five shipped examples, side by side in one run.
 
-    python bench/planners.py [--timeout S] [-o bench/results/planners.md]
+    python bench/planners.py [--timeout S] [--jobs N] [--resume] [-o bench/results/planners.md]
 
-Each run is isolated (tamp.planners.runner.solve) and its plan validated; the
-table gives the status, the validated cost and the wall time of the whole path
-(encoding, solving and validation).
+A suite run by the harness of ``tamp compare`` (``tamp.bench.experiment``): each run is
+isolated and its plan validated, and every finished run is appended to
+build/bench-planners/runs.jsonl at once, so ``--resume`` goes on with an interrupted
+benchmark (by default it measures afresh). The table gives the status, the validated
+cost and the wall time of the whole path (encoding, solving and validation).
 """
 
 from __future__ import annotations
 
 import argparse
 import platform
-import time
+import shutil
 from pathlib import Path
 
-from tqdm import tqdm
-
-from tamp.domain.examples import EXAMPLES, example
+from tamp.bench.experiment import Settings, run_experiment
+from tamp.bench.suite import Point, Suite
+from tamp.domain.examples import EXAMPLES
 from tamp.planners.registry import ENCODINGS, PLANNERS
-from tamp.planners.runner import solve
+
+ROOT = Path(__file__).resolve().parents[1]
+RUNS = ROOT / "build" / "bench-planners"
 
 
-def main() -> None:
+def suite(timeout: float) -> Suite:
+    """The five examples (``tamp.domain.examples``: generated with all defaults) as a suite."""
+    points = tuple(Point.generated(pieces, seed) for pieces, seed in EXAMPLES.values())
+    return Suite(
+        source="bench/planners.py",
+        name="planners",
+        description="every planner on the five shipped examples",
+        points=points,
+        planners=tuple(PLANNERS),
+        encodings=ENCODINGS,
+        timeout=timeout,
+        memory_mb=None,
+    )
+
+
+def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--timeout", type=float, default=60.0, help="seconds per run")
-    parser.add_argument("-o", "--output", type=Path, default=Path("bench/results/planners.md"))
+    parser.add_argument("--jobs", type=int, default=1, help="runs at once (default 1)")
+    parser.add_argument("--resume", action="store_true", help="go on with an interrupted run")
+    parser.add_argument("-o", "--output", type=Path, default=ROOT / "bench/results/planners.md")
     args = parser.parse_args()
-    jobs = [
-        (name, planner, encoding)
-        for name in EXAMPLES
-        for planner, spec in PLANNERS.items()
-        for encoding in ENCODINGS
-        if encoding in spec.encodings
-    ]
+    if not args.resume:  # a benchmark measures afresh unless told to go on
+        shutil.rmtree(RUNS, ignore_errors=True)
+    s = suite(args.timeout)
+    settings = Settings(
+        suite=s, planners=s.planners, encodings=s.encodings, timeout=s.timeout,
+        memory_mb=None, outdir=RUNS, jobs=args.jobs, resume=True,
+    )  # fmt: skip
+    outcome = run_experiment(settings)
+    if outcome.lost:
+        print(f"{len(outcome.lost)} runs could not execute; run again to retry them")
+        return 1
+    name_of = {Point.generated(*ps).problem: name for name, ps in EXAMPLES.items()}
     rows: dict[tuple[str, str], dict[str, str]] = {}
-    start = time.perf_counter()
-    for name, planner, encoding in tqdm(jobs, desc="planners x examples"):
-        r = solve(example(name), planner, encoding, timeout=args.timeout)
-        cost = "-" if r.cost is None else f"{r.cost:.3f}"
-        rows.setdefault((planner, encoding), {})[name] = (
-            f"{r.status.value} {cost} ({r.wall_time_s:.1f} s)"
+    for r in outcome.records:
+        cost = "-" if r["cost"] is None else f"{r['cost']:.3f}"
+        rows.setdefault((r["planner"], r["encoding"]), {})[name_of[r["problem"]]] = (
+            f"{r['status']} {cost} ({r['wall_time_s']:.1f} s)"
         )
-    total = time.perf_counter() - start
+    total = outcome.manifest.get("wall_time_s", outcome.wall_time_s)
     names = list(EXAMPLES)
     lines = [
         "# Every planner on the five examples",
@@ -62,7 +86,8 @@ def main() -> None:
     args.output.parent.mkdir(parents=True, exist_ok=True)
     args.output.write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

@@ -98,6 +98,12 @@ class Point:
     feedback_guess: FeedbackGuess
     seed: int
 
+    @classmethod
+    def generated(cls, pieces: int, seed: int) -> Point:
+        """The point of ``generate(pieces, seed)``: all colours, every knob at its default."""
+        d = _DEFAULTS
+        return cls(pieces, (), DEFAULT_NOISE, d.zeta, d.b_min, d.rho, d.feedback_guess, seed)
+
     @property
     def problem(self) -> str:
         """A stable name: the size, colours and seed, plus any knob off its default."""

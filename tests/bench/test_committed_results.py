@@ -11,16 +11,21 @@ import json
 import re
 import statistics
 import sys
+from dataclasses import replace
 from pathlib import Path
 from types import ModuleType
+from typing import Any
 
 import pytest
 
 from tamp.bench.episode_report import stats_table, summarise
 from tamp.bench.episodes import evaluate, run_spec
+from tamp.bench.experiment import Settings, plan_runs, run_job
+from tamp.bench.suite import Suite
 from tamp.domain.examples import example
 from tamp.domain.generate import generate
-from tamp.planners.runner import solve
+from tamp.planners.registry import Encoding
+from tamp.planners.results import Status
 
 ROOT = Path(__file__).resolve().parents[2]
 RESULTS = ROOT / "bench" / "results"
@@ -101,25 +106,40 @@ def test_ten_piece_evaluation_reruns_its_first_episode_per_planner() -> None:
         assert fresh.executed_cost == pytest.approx(committed_summary["executed_cost"], abs=1e-6)
 
 
+def _rerun(suite: Suite, planner: str, encoding: Encoding) -> list[dict[str, Any]]:
+    """The records of ``planner`` on every point of a bench script's suite, through the
+    harness the script runs them with (``tamp.bench.experiment``)."""
+    settings = Settings(suite=suite, planners=(planner,), encodings=(encoding,),
+                        timeout=suite.timeout, memory_mb=None, outdir=ROOT / "unused")  # fmt: skip
+    return [run_job(job) for job in plan_runs(settings).jobs]
+
+
 def test_planners_table_cell_reruns() -> None:
     row = _row((RESULTS / "planners.md").read_text(), "fast-downward-opt", "classical")
-    r = solve(example("p01"), "fast-downward-opt", timeout=60)
-    assert row["p01"].startswith(f"{r.status.value} {r.cost:.3f} (")
+    suite = _script("planners").suite(60.0)
+    first = suite.points[0]  # p01: the script's suite holds the shipped examples
+    assert first.instance().replace(name="p01") == example("p01").replace(name="p01")
+    (r,) = _rerun(replace(suite, points=(first,)), "fast-downward-opt", "classical")
+    assert row["p01"].startswith(f"{r['status']} {r['cost']:.3f} (")
 
 
 def test_htn_engine_row_reruns() -> None:
     text = (RESULTS / "htn-engine.md").read_text()
     row = _row(text, "1", "tamp-htn")
     seeds = int(re.search(r"(\d+) seeds per size", text).group(1))  # type: ignore[union-attr]
-    # bench/htn_engine.py: size n, seed s -> generate(n, 100 + s)
-    results = [solve(generate(1, 100 + s), "tamp-htn", "htn", timeout=20) for s in range(seeds)]
-    solved = [r for r in results if r.status.has_plan]
+    suite = _script("htn_engine").suite([1], seeds, 20.0)
+    assert [p.instance().S.tolist() for p in suite.points] == [
+        generate(1, 100 + s).S.tolist() for s in range(seeds)
+    ]  # size n, seed s -> generate(n, 100 + s)
+    results = _rerun(suite, "tamp-htn", "htn")
+    solved = [r for r in results if Status(r["status"]).has_plan]
     assert row["solved"] == f"{len(solved)}/{len(results)}"
-    assert row["cost"] == f"{statistics.median(r.cost for r in solved):.2f}"  # type: ignore[misc]
+    assert row["cost"] == f"{statistics.median(r['cost'] for r in solved):.2f}"
 
 
 def test_aries_suite_row_reruns() -> None:
     row = _row((RESULTS / "aries-opt.md").read_text(), "gen-n1-s1000")
-    inst = generate(1, 1000)
-    r = solve(inst, "fast-downward-opt", timeout=60)
-    assert row["fd-opt cost"] == f"{r.cost:.4f}"
+    suite = _script("aries_suite").suite(1, 60.0)
+    assert suite.points[0].instance().S.tolist() == generate(1, 1000).S.tolist()
+    (r,) = _rerun(suite, "fast-downward-opt", "classical")
+    assert row["fd-opt cost"] == f"{r['cost']:.4f}"
