@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 from tamp.domain.actions import (
     Action,
+    ActionName,
     AssumePose,
     Insert,
     ObserveTable,
@@ -49,17 +50,17 @@ def _pose(obj: str) -> Pose:
 def to_domain(action: GroundAction) -> Action:
     """Drop the bookkeeping parameters of an encoded action."""
     a = action.args
-    match action.name:
-        case "assume_pose":
+    match action.name:  # the encodings name their primitives as the domain's actions
+        case ActionName.ASSUME_POSE:
             return AssumePose(Robot(a[0]), _pose(a[2]))
-        case "observe_table":
+        case ActionName.OBSERVE_TABLE:
             return ObserveTable()
-        case "pick":
+        case ActionName.PICK:
             return Pick(a[0])
-        case "show_blob":
+        case ActionName.SHOW_BLOB:
             return ShowBlob(a[0])
-        case "receive_feedback":
+        case ActionName.RECEIVE_FEEDBACK:
             return ReceiveFeedback(a[0], a[1])
-        case "insert" | "insert_committed":
+        case ActionName.INSERT | "insert_committed":
             return Insert(a[0], a[1])
     raise TampError(f"not an action of the shape-sorter domain: {action}")

@@ -14,6 +14,7 @@ from typing import Any
 
 from tamp.domain.actions import Action
 from tamp.domain.instance import Instance
+from tamp.planners.results import plan_to_json
 
 
 class ReplanReason(StrEnum):
@@ -145,7 +146,7 @@ def event_json(event: Event) -> dict[str, Any]:
     for f in fields(event):
         value = getattr(event, f.name)
         if f.name == "actions":
-            value = [str(a) for a in value]
+            value = plan_to_json(value)
         elif f.name == "action":
             value = str(value)
         elif isinstance(value, Instance):

@@ -1,12 +1,14 @@
 """Typed planning results with a closed set of statuses.
 
 A plan is a tuple of typed domain actions from the runner to the executive; this module
-is the only place it becomes text (``to_json``) and is read back (``from_json``), at the
-edges of processes and files (a worker subprocess, a Dask worker, a run log).
+is the only place it becomes text (``plan_to_json``, used by ``PlanResult.to_json`` and
+the episode log) and is read back (``plan_from_json``), at the edges of processes and
+files (a worker subprocess, a Dask worker, a run log).
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from enum import StrEnum
 from typing import Any
@@ -60,7 +62,7 @@ class PlanResult:
             "status": self.status.value,
             "planner": self.planner,
             "encoding": self.encoding,
-            "plan": [str(a) for a in self.plan],
+            "plan": plan_to_json(self.plan),
             "encoded_plan": [str(a) for a in self.encoded_plan],
             "cost": self.cost,
             "wall_time_s": self.wall_time_s,
@@ -76,7 +78,7 @@ class PlanResult:
             status=Status(d["status"]),
             planner=d["planner"],
             encoding=d["encoding"],
-            plan=tuple(parse_action(a) for a in d["plan"]),
+            plan=plan_from_json(d["plan"]),
             encoded_plan=tuple(GroundAction.parse(a) for a in d["encoded_plan"]),
             cost=d["cost"],
             wall_time_s=d["wall_time_s"],
@@ -85,3 +87,13 @@ class PlanResult:
             cost_blind=d["cost_blind"],
             message=d.get("message", ""),
         )
+
+
+def plan_to_json(plan: Sequence[Action]) -> list[str]:
+    """A plan as JSON: each action in its printed form (``pick(d1)``)."""
+    return [str(a) for a in plan]
+
+
+def plan_from_json(data: Iterable[str]) -> tuple[Action, ...]:
+    """The typed plan ``plan_to_json`` wrote."""
+    return tuple(parse_action(a) for a in data)
