@@ -264,11 +264,13 @@ def _forced_failure(action: Action, belief: BeliefState) -> tuple[str, BeliefSta
 
 def _decision(action: Action, belief: BeliefState, t: _Tally) -> None:
     """Count an identity decision and whether eq. 4.22 on the live belief agrees with it."""
-    asked = isinstance(action, ReceiveFeedback)
-    if not (asked or _direct(action, belief)):
-        return
-    assert isinstance(action, Insert | ReceiveFeedback)
-    blob = action.blob
+    match action:
+        case ReceiveFeedback(blob=blob):
+            asked = True
+        case Insert(blob=blob) if _direct(action, belief):
+            asked = False
+        case _:  # a move, a look, or an insertion the user confirmed: no decision
+            return
     eta = belief.eta(blob)
     ask = eta >= bq.decision_threshold(belief.base.params) or belief.feedback_forced(blob)
     t.decisions += 1
