@@ -10,7 +10,16 @@ import pytest
 
 from tamp import belief as bq
 from tamp.belief.state import BeliefState
-from tamp.domain.actions import DomainAction
+from tamp.domain.actions import (
+    NEUTRAL,
+    SHOW,
+    Insert,
+    ObserveTable,
+    Pick,
+    ReceiveFeedback,
+    ShowBlob,
+    cavity,
+)
 from tamp.domain.generate import generate
 from tamp.domain.instance import dumps, from_dict, loads
 from tamp.domain.observations import Outcome
@@ -27,7 +36,7 @@ RED = generate(3, 1, ["red"])
 def _run(mode: str, planner: str = "fast-downward") -> tuple[object, ...]:
     encoding = "htn" if planner == "tamp-htn" else "classical"
     config = ExecutiveConfig(planner=planner, encoding=encoding, forced_failures=mode)  # type: ignore[arg-type]
-    episode = run_episode(RED, AbstractWorld(RED, 1), config)
+    episode = run_episode(AbstractWorld(RED, 1), config)
     assert episode.summary.success, episode.summary.failure
     return episode.summary, episode.events  # type: ignore[return-value]
 
@@ -55,7 +64,7 @@ def _held(inst_json: dict[str, object]) -> BeliefState:
     inst = from_dict(inst_json)
     p = inst.params
     belief = BeliefState.from_instance(inst)
-    return replace(belief, k=8, holding="d1", picker="show", m=bq.m_min(p), rotation_obs=(0.0,))
+    return replace(belief, k=8, holding="d1", picker=SHOW, m=bq.m_min(p), rotation_obs=(0.0,))
 
 
 PAIR = {
@@ -81,18 +90,18 @@ def test_lessons_reach_the_planner_and_both_encodings() -> None:
         if f.fluent().name == "cleared" and v.bool_constant_value()
     }
     assert not any("d1" in c for c in cleared) and any("d2" in c for c in cleared)
-    insert = DomainAction("insert", ("d1", "pentagon"))
+    insert = Insert("d1", "pentagon")
     assert "asked about first" in str(
-        replace(taught, picker="neutral", catcher="cavity:pentagon").check(insert)
+        replace(taught, picker=NEUTRAL, catcher=cavity("pentagon")).check(insert)
     )
     # never_ask: the plan inserts without asking, even at an entropy that would ask.
     skip = belief.learn(never_ask="d1")
     r = solve(skip.to_instance(), "tamp-htn", "htn")
-    assert r.status.has_plan and not any(a.startswith("receive_feedback") for a in r.plan)
+    assert r.status.has_plan and not any(isinstance(a, ReceiveFeedback) for a in r.plan)
     r = solve(taught.to_instance(), "fast-downward", "classical")
     assert r.status.has_plan
-    firsts = [a for a in r.plan if a.startswith(("receive_feedback(d1", "insert(d1"))]
-    assert firsts[0].startswith("receive_feedback(d1")
+    firsts = [a for a in r.plan if isinstance(a, ReceiveFeedback | Insert) and a.blob == "d1"]
+    assert isinstance(firsts[0], ReceiveFeedback)
 
 
 def test_never_ask_is_dropped_when_b_min_forces_the_question() -> None:
@@ -116,13 +125,13 @@ def test_pose_misses_happen_at_the_rate_the_belief_promises(shows: int, softness
     misses, trials = 0, 1500
     for trial in range(trials):
         world.seed = trial
-        world.reset(inst)
+        world.reset()
         for _ in range(k):
-            world.execute(DomainAction("observe_table"))
-        assert world.execute(DomainAction("pick", (blob,))).success
+            world.execute(ObserveTable())
+        assert world.execute(Pick(blob)).success
         for _ in range(shows):
-            world.execute(DomainAction("show_blob", (blob,)))
-        out = world.execute(DomainAction("insert", (blob, shape)))
+            world.execute(ShowBlob(blob))
+        out = world.execute(Insert(blob, shape))
         assert out.success or out.pose_error
         misses += not out.success
     expected = 1 - (1 - bq.eps_rot(shows, p)) * (1 - bq.eps_xyz(k, p))
@@ -135,7 +144,7 @@ def test_the_executive_replans_after_a_pose_miss_and_keeps_the_shape() -> None:
     inst = generate(2, 4, noise=0.0)
     faults = FaultConfig(perception_noise=0.0, pose_failures=True, pose_softness=1.0)
     config = ExecutiveConfig(planner="tamp-htn", encoding="htn")
-    episode = run_episode(inst, AbstractWorld(inst, 4, faults), config)
+    episode = run_episode(AbstractWorld(inst, 4, faults), config)
     s = episode.summary
     assert s.success, s.failure
     assert s.pose_failures > 0 and s.insert_failures == s.pose_failures
@@ -148,8 +157,9 @@ def test_the_pose_model_is_off_by_default() -> None:
     inst = generate(1, 0)
     assert inst.truth is not None
     world = AbstractWorld(inst, 0)
-    world.execute(DomainAction("observe_table"))
-    assert world.execute(DomainAction("pick", (inst.blobs[0].id,))).success
-    out = world.execute(DomainAction("insert", (inst.blobs[0].id, inst.truth.blobs[0].shape)))
+    world.reset()
+    world.execute(ObserveTable())
+    assert world.execute(Pick(inst.blobs[0].id)).success
+    out = world.execute(Insert(inst.blobs[0].id, inst.truth.blobs[0].shape))
     assert out == Outcome(True)
     assert np.isfinite(world._grasp_error)
