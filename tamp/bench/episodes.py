@@ -21,7 +21,7 @@ import time
 from collections.abc import Iterator, Sequence
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 from tqdm import tqdm
@@ -46,10 +46,18 @@ from tamp.io import (
 from tamp.planners.registry import get_planner
 from tamp.worlds.abstract import AbstractWorld, FaultConfig
 
+WorldName = Literal["abstract", "drake"]
+WORLDS: tuple[WorldName, ...] = ("abstract", "drake")
+
 
 @dataclass(frozen=True)
 class EpisodeSpec:
-    """One episode to run. ``one_per_colour`` keeps one random piece of each colour."""
+    """One episode to run. ``one_per_colour`` keeps one random piece of each colour.
+
+    ``world``: the abstract world samples the contract's model from a generated instance's
+    truth; the Drake world (``tamp.worlds.drake``) lays out ``pieces`` pieces by ``seed``
+    and builds the instance from its first look, so of the faults only the wrong-answer
+    rate applies there (grasps, poses and perception fail by physics and pixels)."""
 
     pieces: int
     seed: int
@@ -64,12 +72,31 @@ class EpisodeSpec:
     max_replans: int = 20
     experiment: str = ""
     forced_failures: ForcedFailures = "thesis"
+    world: WorldName = "abstract"
+
+    def __post_init__(self) -> None:
+        if self.world not in WORLDS:
+            raise TampError(f"world: expected one of {', '.join(WORLDS)}, got {self.world!r}")
+        if self.world == "drake":
+            default = asdict(FaultConfig(wrong_answer_rate=self.faults.wrong_answer_rate))
+            given = [k for k, v in asdict(self.faults).items() if v != default[k]]
+            given += ["colours"] if self.colours is not None else []
+            given += ["one_per_colour"] if self.one_per_colour else []
+            if given:
+                raise TampError(
+                    f"the Drake world fails by physics and pixels: {', '.join(given)} apply "
+                    "to the abstract world only"
+                )
 
     @property
     def run_id(self) -> str:
         """Names the episode in a run log: readable, and unique to every field of the spec."""
-        digest = hashlib.sha256(json.dumps(asdict(self), sort_keys=True).encode()).hexdigest()
-        return f"{self.planner}:{self.encoding}-s{self.seed}-{digest[:12]}"
+        fields = asdict(self)
+        if self.world == "abstract":
+            del fields["world"]  # so the logs written before the field existed still resume
+        digest = hashlib.sha256(json.dumps(fields, sort_keys=True).encode()).hexdigest()
+        where = "" if self.world == "abstract" else f"{self.world}:"
+        return f"{where}{self.planner}:{self.encoding}-s{self.seed}-{digest[:12]}"
 
     @classmethod
     def from_json(cls, d: dict[str, Any]) -> EpisodeSpec:
@@ -134,7 +161,6 @@ def make_instance(spec: EpisodeSpec) -> Instance:
 
 def run_spec(spec: EpisodeSpec) -> EpisodeRecord:
     """Run one episode; an unexpected error is a failed episode, not a crashed evaluation."""
-    inst = make_instance(spec)
     config = ExecutiveConfig(
         planner=spec.planner,
         encoding=spec.encoding,
@@ -143,18 +169,40 @@ def run_spec(spec: EpisodeSpec) -> EpisodeRecord:
         forced_failures=spec.forced_failures,
     )
     start = time.perf_counter()
+    inst = make_instance(spec) if spec.world == "abstract" else None
+    name, pieces = (
+        (inst.name, inst.n) if inst else (f"drake-n{spec.pieces}-s{spec.seed}", spec.pieces)
+    )
     try:
-        episode = run_episode(AbstractWorld(inst, spec.seed, spec.faults), config)
+        if inst is None:
+            episode = _drake_episode(spec, config)
+        else:
+            episode = run_episode(AbstractWorld(inst, spec.seed, spec.faults), config)
     except Exception as e:  # keep the other episodes; the record says what went wrong
-        episode = _crashed(inst, spec, f"{type(e).__name__}: {e}", time.perf_counter() - start)
+        why = f"{type(e).__name__}: {e}"
+        episode = _crashed(name, pieces, spec, why, time.perf_counter() - start)
     log = None if episode.summary.success else episode.to_json()
     return EpisodeRecord(spec, episode.summary, log)
 
 
-def _crashed(inst: Instance, spec: EpisodeSpec, why: str, wall: float) -> Episode:
+def _drake_episode(spec: EpisodeSpec, config: ExecutiveConfig) -> Episode:
+    # Imported here: pydrake, the motion layer and perception load only for Drake episodes.
+    from tamp.worlds.drake import DrakeConfig, DrakeWorld
+
+    world_config = DrakeConfig(
+        pieces=spec.pieces,
+        seed=spec.seed,
+        wrong_answer_rate=spec.faults.wrong_answer_rate,
+        params=replace(spec.params, feedback_guess=spec.feedback_guess),
+    )
+    with DrakeWorld(world_config) as world:
+        return run_episode(world, config)
+
+
+def _crashed(name: str, pieces: int, spec: EpisodeSpec, why: str, wall: float) -> Episode:
     summary = EpisodeSummary(
-        instance=inst.name,
-        pieces=inst.n,
+        instance=name,
+        pieces=pieces,
         planner=spec.planner,
         encoding=spec.encoding,
         success=False,

@@ -187,7 +187,7 @@ def add_evaluate_parser(subparsers: SubParsers) -> argparse.ArgumentParser:
     e: argparse.ArgumentParser = subparsers.add_parser(
         "evaluate",
         help="Monte Carlo evaluation of the executive over many seeded episodes",
-        description="Run seeded episodes in the abstract world for every planner, fault "
+        description="Run seeded episodes in a world (abstract or drake) for every planner, fault "
         "setting and feedback guess (the cartesian product of the lists given), in "
         "parallel. Each episode is appended to OUTDIR/episodes.jsonl as it finishes (as "
         "tamp compare's runs.jsonl), so a killed evaluation goes on with --resume; then "
@@ -197,6 +197,13 @@ def add_evaluate_parser(subparsers: SubParsers) -> argparse.ArgumentParser:
         "2: bad input.",
     )
     e.add_argument("--pieces", type=int_in(1, 10), required=True, help="pieces per episode (1..10)")
+    e.add_argument(
+        "--world", choices=("abstract", "drake"), default="abstract",
+        help="abstract: the spec's stochastic model sampled from generated instances; drake: "
+        "the two simulated WAMs and the Kinect, each episode's instance built from pixels "
+        "(minutes per episode; only --wrong-answer-rate of the fault options applies) "
+        "(default abstract)",
+    )  # fmt: skip
     e.add_argument(
         "--episodes", type=int_in(1, 100_000), default=20, help="episodes per setting (default 20)"
     )
@@ -272,6 +279,7 @@ def run_evaluate(args: argparse.Namespace) -> int:
             timeout_s=args.timeout,
             max_replans=args.max_replans,
             forced_failures=args.forced_failures,
+            world=args.world,
         )
         for (name, encoding), f, guess in itertools.product(planners, faults, args.feedback_guess)
         for seed in range(args.seed, args.seed + args.episodes)
