@@ -114,11 +114,14 @@ def kernel_of_this_python(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> st
 @pytest.mark.timeout(RUN_LIMIT_S)
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=_ids(NOTEBOOKS))
 def test_notebook_runs_in_test_mode(
-    path: Path, kernel_of_this_python: str, monkeypatch: pytest.MonkeyPatch
+    path: Path, kernel_of_this_python: str, monkeypatch: pytest.MonkeyPatch, tmp_path: Path
 ) -> None:
-    # Other tests turn Drake's networking off for the whole session; a notebook serves
+    from tamp.sim.models import offline_environment  # loads pydrake: only where it runs
+
+    # Offline as every Drake test (tamp.sim.models.offline_environment); a notebook serves
     # Meshcat on localhost and needs nothing else.
-    monkeypatch.setenv("DRAKE_ALLOW_NETWORK", "meshcat")
+    for key, value in offline_environment(tmp_path / "drake-cache", allow="meshcat").items():
+        monkeypatch.setenv(key, value)
     nb = nbformat.read(path, as_version=4)
     client = NotebookClient(
         nb,
