@@ -51,7 +51,7 @@ from tamp.sim.scenario import Scenario
 from tamp.sim.sleeping import CHECK_PERIOD, PieceSleeper
 
 ARMS = (st.PICKER, st.CATCHER)
-SETTLE = 0.25
+SETTLE = 0.1
 """s the simulation runs on after a trajectory ends, at its last point."""
 START_TOLERANCE = 0.05
 """rad: a trajectory must start this close to where the arm is."""

@@ -48,7 +48,7 @@ STILL_SPEED = 2e-3
 """m/s (and STILL_SPEED / 0.1 rad/s): a piece slower than this is still."""
 WAKE_MARGIN = 0.05
 """m between bounding spheres that wakes a sleeping piece."""
-CHECK_PERIOD = 0.01
+CHECK_PERIOD = 0.02
 """s of simulated time between two checks."""
 PIECE_RADIUS = math.hypot(PIECE_DIAMETER / 2, PIECE_HEIGHT / 2)
 """A piece's bounding sphere about its centroid."""

@@ -98,7 +98,7 @@ bias of about 1 degree against an in-hand turn of 0.3 degree, so correcting made
 SERVO_ROUNDS = 3
 SERVO_TOLERANCE = 5e-4
 """rad: the joint error the world leaves at a grasp or an insertion."""
-SERVO_TIME = 0.3
+SERVO_TIME = 0.2
 SEARCH_STEP = 0.0005
 SEARCH_REACH = 0.003
 """m: the insertion search's step along the pads and how far it feels either way (the
