@@ -12,10 +12,9 @@ aries-opt solves and whether every solved cost equals fast-downward-opt's optimu
 from __future__ import annotations
 
 import argparse
-import shutil
 from pathlib import Path
 
-from tamp.bench.experiment import Settings, run_experiment
+from tamp.bench.experiment import run_suite
 from tamp.bench.suite import Point, Suite
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -44,14 +43,7 @@ def main() -> int:
     parser.add_argument("--resume", action="store_true", help="go on with an interrupted run")
     parser.add_argument("-o", "--output", type=Path, default=ROOT / "bench/results/aries-opt.md")
     args = parser.parse_args()
-    if not args.resume:  # a benchmark measures afresh unless told to go on
-        shutil.rmtree(RUNS, ignore_errors=True)
-    s = suite(args.instances, args.timeout)
-    settings = Settings(
-        suite=s, planners=s.planners, encodings=s.encodings, timeout=s.timeout,
-        memory_mb=None, outdir=RUNS, jobs=args.jobs, resume=True,
-    )  # fmt: skip
-    outcome = run_experiment(settings)
+    outcome = run_suite(suite(args.instances, args.timeout), RUNS, args.jobs, args.resume)
     if outcome.lost:
         print(f"{len(outcome.lost)} runs could not execute; run again to retry them")
         return 1

@@ -14,11 +14,10 @@ to tamp-htn side by side.
 from __future__ import annotations
 
 import argparse
-import shutil
 import statistics
 from pathlib import Path
 
-from tamp.bench.experiment import Settings, run_experiment
+from tamp.bench.experiment import run_suite
 from tamp.bench.suite import Point, Suite
 from tamp.planners.results import Status
 
@@ -64,14 +63,7 @@ def main() -> int:
     parser.add_argument("-o", "--output", type=Path, default=ROOT / "bench/results/htn-engine.md")
     args = parser.parse_args()
     sizes = [int(s) for s in args.sizes.split(",")]
-    if not args.resume:  # a benchmark measures afresh unless told to go on
-        shutil.rmtree(RUNS, ignore_errors=True)
-    s = suite(sizes, args.seeds, args.timeout)
-    settings = Settings(
-        suite=s, planners=s.planners, encodings=s.encodings, timeout=s.timeout,
-        memory_mb=None, outdir=RUNS, jobs=args.jobs, resume=True,
-    )  # fmt: skip
-    outcome = run_experiment(settings)
+    outcome = run_suite(suite(sizes, args.seeds, args.timeout), RUNS, args.jobs, args.resume)
     if outcome.lost:
         print(f"{len(outcome.lost)} runs could not execute; run again to retry them")
         return 1

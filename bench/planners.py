@@ -13,10 +13,9 @@ from __future__ import annotations
 
 import argparse
 import platform
-import shutil
 from pathlib import Path
 
-from tamp.bench.experiment import Settings, run_experiment
+from tamp.bench.experiment import run_suite
 from tamp.bench.suite import Point, Suite
 from tamp.domain.examples import EXAMPLES
 from tamp.planners.registry import ENCODINGS, PLANNERS
@@ -47,14 +46,7 @@ def main() -> int:
     parser.add_argument("--resume", action="store_true", help="go on with an interrupted run")
     parser.add_argument("-o", "--output", type=Path, default=ROOT / "bench/results/planners.md")
     args = parser.parse_args()
-    if not args.resume:  # a benchmark measures afresh unless told to go on
-        shutil.rmtree(RUNS, ignore_errors=True)
-    s = suite(args.timeout)
-    settings = Settings(
-        suite=s, planners=s.planners, encodings=s.encodings, timeout=s.timeout,
-        memory_mb=None, outdir=RUNS, jobs=args.jobs, resume=True,
-    )  # fmt: skip
-    outcome = run_experiment(settings)
+    outcome = run_suite(suite(args.timeout), RUNS, args.jobs, args.resume)
     if outcome.lost:
         print(f"{len(outcome.lost)} runs could not execute; run again to retry them")
         return 1

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import datetime as dt
 import json
+import shutil
 import socket
 import sys
 import time
@@ -269,6 +270,19 @@ def _read_manifest(path: Path) -> dict[str, Any]:
 
 def _write_manifest(out: Path, manifest: Mapping[str, Any]) -> None:
     write_atomic(out / MANIFEST_FILE, json.dumps(manifest, indent=2) + "\n")
+
+
+def run_suite(suite: Suite, outdir: Path, jobs: int = 1, resume: bool = False) -> Outcome:
+    """A benchmark script's suite through the harness: every planner and encoding the suite
+    names, its own timeout, no memory cap; afresh (the run log under ``outdir`` removed)
+    unless ``resume``, because a benchmark measures anew unless told to go on."""
+    if not resume:
+        shutil.rmtree(outdir, ignore_errors=True)
+    settings = Settings(
+        suite=suite, planners=suite.planners, encodings=suite.encodings, timeout=suite.timeout,
+        memory_mb=None, outdir=outdir, jobs=jobs, resume=True,
+    )  # fmt: skip
+    return run_experiment(settings)
 
 
 def run_experiment(settings: Settings, plan: Plan | None = None) -> Outcome:
