@@ -241,3 +241,28 @@ def test_roll_to_turns_joint_7_only(planner: Any) -> None:
     np.testing.assert_allclose(rolled[:6], q[:6])
     assert rolled[6] == pytest.approx(q[6] + 0.7)
     assert model.tcp_pose(rolled).IsNearlyEqualTo(target, 1e-9)
+
+
+@pytest.mark.parametrize("shape", SHAPE_IDS)
+def test_the_fingers_centre_the_outline_not_the_centroid(shape: str) -> None:
+    from tamp.motion.model import held_pose_in_tcp
+
+    for yaw in (0.0, 37.0, 90.0, 180.0, -121.5):
+        X_TP = held_pose_in_tcp(HeldPiece("p", shape, yaw))
+        outline = np.array([X_TP.multiply([*p, 0.0]) for p in get_shape(shape).polygon()])
+        offset = poses.squeezed_offset(shape, yaw)
+        # Moved by the offset along the fingers' axis (the TCP's y), the outline spans them evenly.
+        y = outline[:, 1] + offset
+        assert y.max() == pytest.approx(-y.min(), abs=1e-12)
+    if get_shape(shape).symmetry % 2 == 0:  # symmetric about its centre: centroid on the TCP
+        assert poses.squeezed_offset(shape, 37.0) == pytest.approx(0.0, abs=1e-12)
+
+
+def test_a_nudge_shifts_the_tcp_in_its_own_frame_and_keeps_its_orientation(planner: Any) -> None:
+    model = planner.models[Arm.PICKER]
+    q = np.array(st.NEUTRAL_PICKER, float)
+    X0 = model.tcp_pose(q)
+    X1 = model.tcp_pose(model.nudged(q, (0.002, -0.001, 0.0005)))
+    moved = X0.inverse().multiply(X1)
+    assert moved.translation() == pytest.approx([0.002, -0.001, 0.0005], abs=1e-8)
+    assert moved.rotation().ToAngleAxis().angle() == pytest.approx(0.0, abs=1e-8)
