@@ -12,12 +12,14 @@ Every domain action is a physical behaviour:
   lift (then the world looks at the table again to find where the piece lies now);
 * ``show_blob``: the picker is at SHOW; the piece is sought where the planned grasp puts
   it, its face compared in the plane of that planned pose, so the measured rotation is the
-  turn of the piece in the hand from the planned grasp (a fused estimate corrects the grasp
-  for the insertion) and the similarity row covers the shapes of its colour still to insert;
+  turn of the piece in the hand from the planned grasp, its centroid gives the piece's place
+  along the pads and its depth in the hand (``_placed``), and the similarity row covers the
+  shapes of its colour still to insert;
 * ``receive_feedback``: the simulated user names the held piece's shape (wrong with a
   seeded probability), or a person answers through the ``ask`` callback;
 * ``insert``: the picker brings the piece before the presented cavity; the piece's pose is
-  judged against the cavity (``tamp.sim.insertion``): if it fits, the gripper opens and the
+  judged against the cavity (``tamp.sim.insertion``), and where it does not fit the wrist
+  feels along the pads in small steps (``_search``); if it fits, the gripper opens and the
   piece leaves the scene inside the sphere; if not, the picker backs out still holding it.
 
 The episode starts from pixels: ``DrakeWorld.start`` renders the table and builds the
