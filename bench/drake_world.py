@@ -59,16 +59,11 @@ def one(pieces: int, seed: int, timeout_s: float) -> dict[str, object]:
 
 
 def _median(rows: list[dict[str, object]], key: str) -> float:
-    values = []
-    for r in rows:
-        if key == "sim_rtf_cpu":
-            values.append(float(r["sim_time_s"]) / max(1e-9, float(r["sim_cpu_s"])))  # type: ignore[arg-type]
-        else:
-            values.append(float(r[key]))  # type: ignore[arg-type]
-    return statistics.median(values)
+    return statistics.median(float(r[key]) for r in rows)  # type: ignore[arg-type]
 
 
 def report(rows: list[dict[str, object]], args: argparse.Namespace, load: str) -> str:
+    cpu_rtf = statistics.median(float(r["sim_time_s"]) / float(r["sim_cpu_s"]) for r in rows)  # type: ignore[arg-type]
     ok = sum(bool(r["success"]) for r in rows)
     head = (
         "| seed | ok | wall s | cpu s | sim s | RTF | replans | questions | grasp fail | "
@@ -87,7 +82,7 @@ def report(rows: list[dict[str, object]], args: argparse.Namespace, load: str) -
         f"{_median(rows, 'wall_s'):.0f} s wall ({_median(rows, 'cpu_s'):.0f} s CPU) per episode, "
         f"{_median(rows, 'sim_time_s'):.0f} s simulated, the simulation alone at "
         f"{_median(rows, 'rtf'):.2f}x real time (simulated time over its wall time; "
-        f"{_median(rows, 'sim_rtf_cpu'):.2f}x over its CPU time); "
+        f"{cpu_rtf:.2f}x over its CPU time); "
         f"{_median(rows, 'search_steps'):.0f} insertion search steps per episode.",
         "",
         head,

@@ -84,6 +84,7 @@ from tamp.sim import station as st
 from tamp.sim.insertion import Insertion, InsertionStatus, judge
 from tamp.sim.recording import start_meshcat
 from tamp.sim.scenario import CameraParams, PiecePose, Scenario
+from tamp.sim.scripted import joint_move
 from tamp.sim.simulation import SimConfig, SimStation
 
 _DECIMALS = 6
@@ -468,12 +469,7 @@ class DrakeWorld:
 
     def _step(self, arm: Arm, q: np.ndarray) -> None:
         """A short smooth move to ``q`` (with the bias the last servo needed)."""
-        q_now = self.sim.arm_positions(arm.value)
-        move = PiecewisePolynomial.CubicHermite(
-            np.array([0.0, SEARCH_MOVE_TIME]),
-            np.column_stack([q_now, q + self._bias]),
-            np.zeros((len(q), 2)),
-        )
+        move = joint_move(self.sim.arm_positions(arm.value), q + self._bias, SEARCH_MOVE_TIME)
         self.sim.follow(arm.value, move, settle=SEARCH_SETTLE)
 
     # --- helpers -----------------------------------------------------------------------------
@@ -538,12 +534,12 @@ class DrakeWorld:
             self._bias = self._servo(arm, np.asarray(motion.goal))
         return motion
 
-    def _servo(self, arm: Arm, goal: np.ndarray, command: np.ndarray | None = None) -> np.ndarray:
+    def _servo(self, arm: Arm, goal: np.ndarray) -> np.ndarray:
         """Take out the joint controller's steady-state error under load (the arm sags a few
         milliradians with a piece in the hand): command the goal plus the error it leaves,
         from the joint encoders, as a short straight move. Returns the command's bias over
         the goal (the same load needs the same bias a few millimetres away)."""
-        command = goal.copy() if command is None else command
+        command = goal.copy()
         for _ in range(SERVO_ROUNDS):
             error = goal - self.sim.arm_positions(arm.value)
             if float(np.max(np.abs(error))) < SERVO_TOLERANCE:
