@@ -11,6 +11,7 @@ supporting lines of the convex hull, one of them flush with a hull edge.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -61,59 +62,69 @@ class PickerIK:
     def present(self, cavity: str, seed: Any, tries: int = 8) -> np.ndarray:
         """Catcher joints with cavity ``cavity`` at INSERTION_POINT_W, its normal along
         INSERTION_NORMAL_W (towards the picker), nearest ``seed``."""
-        plant, i = self.plant, self._catcher
+        plant = self.plant
         frame = plant.GetFrameByName(f"cavity_{cavity}", self.station.catcher_sphere)
-        q0 = plant.GetPositions(self.context).copy()
-        q0[i : i + 7] = seed
-        rng = np.random.default_rng(1)
         point, normal = vec(st.INSERTION_POINT_W), vec(st.INSERTION_NORMAL_W)
-        for attempt in range(tries):
-            ik = InverseKinematics(plant, self.context, with_joint_limits=True)
-            q = ik.q()
+
+        def constrain(ik: InverseKinematics) -> None:
             ik.AddPositionConstraint(frame, vec([0, 0, 0]), plant.world_frame(), point, point)
             ik.AddAngleBetweenVectorsConstraint(
                 frame, vec([0, 0, 1]), plant.world_frame(), normal, 0.0, 1e-3
             )
-            prog = ik.get_mutable_prog()
-            others = [k for k in range(len(q0)) if not i <= k < i + 7]
-            prog.AddBoundingBoxConstraint(vec(q0[others]), vec(q0[others]), q[others])
-            prog.AddQuadraticErrorCost(vec(np.eye(len(q0))), q0, q)
-            guess = q0.copy()
-            if attempt:
-                guess[i : i + 7] += rng.uniform(-0.8, 0.8, 7)
-            prog.SetInitialGuess(q, guess)
-            result = Solve(prog)
-            if result.is_success():
-                return np.asarray(result.GetSolution(q))[i : i + 7]
-        raise TampError(f"no catcher posture presenting cavity {cavity!r}")
+
+        q = self._solve(self._catcher, seed, constrain, tries, spread=0.8, rng_seed=1)
+        if q is None:
+            raise TampError(f"no catcher posture presenting cavity {cavity!r}")
+        return q
 
     def solve(self, X_WT: RigidTransform, seed: Any, tries: int = 8) -> np.ndarray:
         """Picker joints placing the TCP at X_WT (1e-4 m, 1e-3 rad), nearest ``seed``."""
-        plant, i = self.plant, self._start
-        q0 = plant.GetPositions(self.context).copy()
-        q0[i : i + 7] = seed
-        rng = np.random.default_rng(0)
-        for attempt in range(tries):
-            ik = InverseKinematics(plant, self.context, with_joint_limits=True)
-            q = ik.q()
-            p = np.asarray(X_WT.translation(), dtype=float)
+        plant = self.plant
+        p = np.asarray(X_WT.translation(), dtype=float)
+
+        def constrain(ik: InverseKinematics) -> None:
             lo, hi = vec(p - 1e-4), vec(p + 1e-4)
             ik.AddPositionConstraint(self._tcp, vec([0, 0, 0]), plant.world_frame(), lo, hi)
             ik.AddOrientationConstraint(
                 self._tcp, RotationMatrix(), plant.world_frame(), X_WT.rotation(), 1e-3
             )
+
+        q = self._solve(self._start, seed, constrain, tries, spread=0.6, rng_seed=0)
+        if q is None:
+            raise TampError(f"no picker posture for the TCP at {np.round(X_WT.translation(), 3)}")
+        return q
+
+    def _solve(
+        self,
+        i: int,
+        seed: Any,
+        constrain: Callable[[InverseKinematics], None],
+        tries: int,
+        spread: float,
+        rng_seed: int,
+    ) -> np.ndarray | None:
+        """One arm's seven joints (from position ``i``) under ``constrain``, the other arm
+        held where it is, nearest ``seed``; retried from random perturbations of the seed."""
+        plant = self.plant
+        q0 = plant.GetPositions(self.context).copy()
+        q0[i : i + 7] = seed
+        rng = np.random.default_rng(rng_seed)
+        others = [k for k in range(len(q0)) if not i <= k < i + 7]
+        for attempt in range(tries):
+            ik = InverseKinematics(plant, self.context, with_joint_limits=True)
+            q = ik.q()
+            constrain(ik)
             prog = ik.get_mutable_prog()
-            others = [k for k in range(len(q0)) if not i <= k < i + 7]
             prog.AddBoundingBoxConstraint(vec(q0[others]), vec(q0[others]), q[others])
             prog.AddQuadraticErrorCost(vec(np.eye(len(q0))), q0, q)
             guess = q0.copy()
             if attempt:
-                guess[i : i + 7] += rng.uniform(-0.6, 0.6, 7)
+                guess[i : i + 7] += rng.uniform(-spread, spread, 7)
             prog.SetInitialGuess(q, guess)
             result = Solve(prog)
             if result.is_success():
                 return np.asarray(result.GetSolution(q))[i : i + 7]
-        raise TampError(f"no picker posture for the TCP at {np.round(X_WT.translation(), 3)}")
+        return None
 
 
 def joint_move(q0: Any, q1: Any, duration: float | None = None) -> PiecewisePolynomial:
