@@ -55,8 +55,8 @@ bench: $(STAMP)
 	$(BIN)/python bench/htn_engine.py --timeout 20
 	$(BIN)/python bench/aries_suite.py
 	$(BIN)/python bench/compare.py
-	$(BIN)/python bench/chapter6.py
-	$(BIN)/python bench/evaluate_10pieces.py
+	$(BIN)/python bench/chapter6.py --episodes 10
+	$(BIN)/python bench/evaluate_10pieces.py --episodes 10
 	$(BIN)/python bench/motion.py
 	$(BIN)/python bench/perception.py
 	$(BIN)/python bench/sim.py

@@ -1,4 +1,4 @@
-"""aries-opt on the HTN encoding against fast-downward-opt on a seeded suite (issue 3).
+"""aries-opt on the HTN encoding against fast-downward-opt on a seeded suite.
 
     python bench/aries_suite.py [--instances 30] [--timeout 60] [--jobs N] [--resume]
 
@@ -41,7 +41,13 @@ def main() -> int:
     parser.add_argument("--timeout", type=float, default=60.0, help="seconds per run")
     parser.add_argument("--jobs", type=int, default=1, help="runs at once (default 1)")
     parser.add_argument("--resume", action="store_true", help="go on with an interrupted run")
-    parser.add_argument("-o", "--output", type=Path, default=ROOT / "bench/results/aries-opt.md")
+    parser.add_argument(
+        "-o",
+        "--output",
+        type=Path,
+        default=ROOT / "bench/results/aries-opt.md",
+        help="report to write (default bench/results/aries-opt.md)",
+    )
     args = parser.parse_args()
     outcome = run_suite(suite(args.instances, args.timeout), RUNS, args.jobs, args.resume)
     if outcome.lost:

@@ -106,11 +106,21 @@ def report(rows: list[dict[str, object]], args: argparse.Namespace, load: str) -
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--episodes", type=int, default=10)
-    ap.add_argument("--pieces", type=int, default=10)
-    ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--timeout", type=float, default=60.0)
-    ap.add_argument("-o", "--output", type=Path, default=Path("bench/results/drake-world.md"))
+    ap.add_argument("--episodes", type=int, default=10, help="episodes, one seed each (default 10)")
+    ap.add_argument("--pieces", type=int, default=10, help="pieces per episode (default 10)")
+    ap.add_argument(
+        "--seed", type=int, default=0, help="first seed; episode i uses seed + i (default 0)"
+    )
+    ap.add_argument(
+        "--timeout", type=float, default=60.0, help="seconds per planning call (default 60)"
+    )
+    ap.add_argument(
+        "-o",
+        "--output",
+        type=Path,
+        default=Path("bench/results/drake-world.md"),
+        help="report to write (default bench/results/drake-world.md)",
+    )
     args = ap.parse_args()
     rows = []
     seeds = range(args.seed, args.seed + args.episodes)

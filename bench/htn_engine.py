@@ -1,4 +1,4 @@
-"""Benchmark of the native HTN engine against the other optimal planners (issue 4).
+"""Benchmark of the native HTN engine against the other optimal planners.
 
     python bench/htn_engine.py [--timeout S] [--sizes 1,2,4,6,8,10] [--seeds 5] [--jobs N]
 
@@ -60,7 +60,13 @@ def main() -> int:
     parser.add_argument("--seeds", type=int, default=5, help="instances per size")
     parser.add_argument("--jobs", type=int, default=1, help="runs at once (default 1)")
     parser.add_argument("--resume", action="store_true", help="go on with an interrupted run")
-    parser.add_argument("-o", "--output", type=Path, default=ROOT / "bench/results/htn-engine.md")
+    parser.add_argument(
+        "-o",
+        "--output",
+        type=Path,
+        default=ROOT / "bench/results/htn-engine.md",
+        help="report to write (default bench/results/htn-engine.md)",
+    )
     args = parser.parse_args()
     sizes = [int(s) for s in args.sizes.split(",")]
     outcome = run_suite(suite(sizes, args.seeds, args.timeout), RUNS, args.jobs, args.resume)

@@ -1,4 +1,4 @@
-"""Benchmark of the motion layer (issue 12): seeded random grasp-and-insert cycles.
+"""Benchmark of the motion layer: seeded random grasp-and-insert cycles.
 
     python bench/motion.py [--cycles 100] [-o bench/results/motion.md]
 
@@ -378,10 +378,23 @@ def plot(rows: list[Row], path: Path) -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--cycles", type=int, default=100)
-    parser.add_argument("--detours", type=int, default=DETOURS)
-    parser.add_argument("-o", "--output", type=Path, default=Path("bench/results/motion.md"))
-    parser.add_argument("--no-plot", action="store_true")
+    parser.add_argument(
+        "--cycles", type=int, default=100, help="seeded grasp-and-insert cycles (default 100)"
+    )
+    parser.add_argument(
+        "--detours",
+        type=int,
+        default=DETOURS,
+        help=f"picker motions around the catcher reaching across the table (default {DETOURS})",
+    )
+    parser.add_argument(
+        "-o",
+        "--output",
+        type=Path,
+        default=Path("bench/results/motion.md"),
+        help="report to write; the plot goes beside it as .png (default bench/results/motion.md)",
+    )
+    parser.add_argument("--no-plot", action="store_true", help="skip the plot")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as cache:
         os.environ.update(offline_environment(Path(cache)))

@@ -544,12 +544,26 @@ def markdown(result: dict[str, Any], args: argparse.Namespace) -> str:
 
 def main(argv: Sequence[str] | None = None) -> int:
     p = argparse.ArgumentParser(description="Benchmark the perception pipeline.")
-    p.add_argument("--layouts", type=int, default=50)
-    p.add_argument("--shows", type=int, default=100)
-    p.add_argument("--repeats", type=int, default=12)
-    p.add_argument("--repeat-scenes", type=int, default=6)
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--out", type=Path, default=ROOT / "bench" / "results")
+    p.add_argument(
+        "--layouts", type=int, default=50, help="table layouts, one look each (default 50)"
+    )
+    p.add_argument("--shows", type=int, default=100, help="held pieces shown face on (default 100)")
+    p.add_argument(
+        "--repeats", type=int, default=12, help="looks per repeatability scene (default 12)"
+    )
+    p.add_argument(
+        "--repeat-scenes",
+        type=int,
+        default=6,
+        help="scenes observed --repeats times, table and SHOW each (default 6)",
+    )
+    p.add_argument("--seed", type=int, default=0, help="noise and SHOW-pose seed (default 0)")
+    p.add_argument(
+        "--out",
+        type=Path,
+        default=ROOT / "bench" / "results",
+        help="results dir (default bench/results)",
+    )
     p.add_argument(
         "--report-only",
         action="store_true",

@@ -44,7 +44,13 @@ def main() -> int:
     parser.add_argument("--timeout", type=float, default=60.0, help="seconds per run")
     parser.add_argument("--jobs", type=int, default=1, help="runs at once (default 1)")
     parser.add_argument("--resume", action="store_true", help="go on with an interrupted run")
-    parser.add_argument("-o", "--output", type=Path, default=ROOT / "bench/results/planners.md")
+    parser.add_argument(
+        "-o",
+        "--output",
+        type=Path,
+        default=ROOT / "bench/results/planners.md",
+        help="report to write (default bench/results/planners.md)",
+    )
     args = parser.parse_args()
     outcome = run_suite(suite(args.timeout), RUNS, args.jobs, args.resume)
     if outcome.lost:

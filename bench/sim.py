@@ -106,9 +106,25 @@ def tracking(control: Control) -> dict[str, float]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=3, help="seeded ten-piece layouts")
-    parser.add_argument("-o", "--output", type=Path, default=Path("bench/results/sim.md"))
-    parser.add_argument("--replay", type=Path, default=Path("build/sim-replay.html"))
-    parser.add_argument("--shapes", type=int, default=len(SHAPE_IDS), help="(smoke runs)")
+    parser.add_argument(
+        "-o",
+        "--output",
+        type=Path,
+        default=Path("bench/results/sim.md"),
+        help="report to write; sim.json and replay.png go beside it (default bench/results/sim.md)",
+    )
+    parser.add_argument(
+        "--replay",
+        type=Path,
+        default=Path("build/sim-replay.html"),
+        help="Meshcat replay of the pick cycles (default build/sim-replay.html)",
+    )
+    parser.add_argument(
+        "--shapes",
+        type=int,
+        default=len(SHAPE_IDS),
+        help="pick only the first N shapes, for smoke runs (default all ten)",
+    )
     args = parser.parse_args()
     shapes = tuple(s for s in SHAPE_IDS if s == "triangle") + tuple(
         s for s in SHAPE_IDS if s != "triangle"

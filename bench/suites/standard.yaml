@@ -1,7 +1,7 @@
 # The standard comparison: 1 to 10 pieces drawn from all four colours (so each
 # instance mixes colours), five seeds each, default belief parameters.
 #   tamp compare bench/suites/standard.yaml --jobs 2 -o bench/results/standard
-# (or `make bench`, which runs bench/compare.py: the same, with --resume)
+# (or `make bench`, which runs bench/compare.py: the same, with --force)
 name: standard
 description: 1 to 10 pieces of mixed colours, 5 seeds, default parameters
 grid:

@@ -1,4 +1,4 @@
-"""tamp-htn against fast-downward-opt on a seeded suite of shape-sorter instances (issue 4)."""
+"""tamp-htn against fast-downward-opt on a seeded suite of shape-sorter instances."""
 
 from __future__ import annotations
 
