@@ -8,9 +8,13 @@ import sys
 import time
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from tamp.cli.common import EXIT_FAILED, EXIT_OK
 from tamp.errors import TampError
+
+if TYPE_CHECKING:
+    from tamp.domain.instance import Instance
 
 DEFAULT_RECORD = Path("build/episode.html")
 DEFAULT_LOG = Path("build/episode-log.json")
@@ -54,6 +58,8 @@ def run_drake(args: argparse.Namespace) -> int:
     from tamp.executive.loop import ExecutiveConfig, run_episode
     from tamp.executive.timeline import format_summary, format_timeline
     from tamp.io import write_atomic
+    from tamp.planners.results import PlanResult
+    from tamp.planners.runner import solve
     from tamp.worlds.drake import DrakeConfig, DrakeWorld, ProgressWorld
 
     if args.instance is not None:
@@ -83,7 +89,18 @@ def run_drake(args: argparse.Namespace) -> int:
         if world.meshcat is not None and args.meshcat:
             print(f"Meshcat: {world.meshcat.web_url()}")
         with tqdm(total=0, unit="action", file=sys.stderr, disable=args.quiet) as bar:
-            episode = run_episode(ProgressWorld(world, bar), executive)
+
+            def solve_counted(
+                problem: Instance, planner: str, encoding: str, timeout_s: float, mb: int | None
+            ) -> PlanResult:
+                # The bar's total is the actions done plus the new plan's: "k of n" that
+                # grows on a replan, since the world sees actions, never the plan.
+                result = solve(problem, planner, encoding, timeout_s, mb)
+                bar.total = bar.n + len(result.plan)
+                bar.refresh()
+                return result
+
+            episode = run_episode(ProgressWorld(world, bar), executive, solve_counted)
     wall = time.perf_counter() - start
     write_atomic(log, json.dumps(episode.to_json(), indent=1) + "\n")
     if not args.quiet:

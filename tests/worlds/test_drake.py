@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pytest
@@ -63,3 +64,21 @@ def test_a_dropped_piece_is_replanned_and_still_inserted() -> None:
     reasons = [e.reason for e in episode.events if isinstance(e, ReplanEvent)]
     assert ReplanReason.GRASP_FAILED in reasons
     assert episode.summary.success and episode.summary.grasp_failures == 1
+
+
+def test_tamp_run_drake_writes_the_log_and_replay_and_counts_actions_of_the_plan(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # What `make demo` runs, on one piece: the CLI's progress bar counts the plan's actions.
+    from tamp.cli import main
+
+    log, replay = tmp_path / "log.json", tmp_path / "replay.html"
+    argv = ["run", "--world", "drake", "--pieces", "1", "--seed", str(ONE_PIECE_SEED)]
+    assert main([*argv, "--log", str(log), "--record", str(replay)]) == 0
+    out, err = capsys.readouterr()
+    summary = json.loads(log.read_text())["summary"]
+    assert summary["success"] and summary["replans"] == 0
+    n = summary["actions"]
+    assert f"{n}/{n} " in err  # the bar's last state: every action of the one plan done
+    assert "success" in out and str(replay) in out
+    assert external_urls(replay.read_text()) == []
