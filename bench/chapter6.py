@@ -21,12 +21,14 @@ from pathlib import Path
 from tamp.bench.episode_report import (
     GroupStats,
     compare_guesses,
+    failures_section,
     guess_table,
     stats_table,
     summarise,
     write_plots,
 )
 from tamp.bench.episodes import EpisodeRecord, EpisodeSpec, default_encoding, run_episodes
+from tamp.bench.machine import machine_line
 from tamp.domain.params import FeedbackGuess, Params
 from tamp.executive.loop import ForcedFailures
 from tamp.worlds.abstract import FaultConfig
@@ -139,7 +141,8 @@ def render(records: Sequence[EpisodeRecord], wall: float, episodes: int) -> str:
         f"`bench/chapter6.py --episodes {episodes}`: {len(records)} episodes, "
         f"{wall:.0f} s wall time. Seeds 0..{episodes - 1} for every setting. Faults unless "
         f"noted: {FAULTS.label}, poor grasps scale similarities by 0.5-0.8. Costs over "
-        "successful episodes, by the spec's formulas at execution time.",
+        f"successful episodes, by the spec's formulas at execution time. Machine: "
+        f"{machine_line()}.",
         "",
     ]
     for prefix, title in (("1.", "Test with a single piece"),
@@ -160,13 +163,7 @@ def render(records: Sequence[EpisodeRecord], wall: float, episodes: int) -> str:
                 guess_table(guesses),
                 "",
             ]
-    failed = [r for r in records if not r.summary.success]
-    parts += ["## Failures", ""]
-    if not failed:
-        parts.append("No episode failed.")
-    for r in failed[:20]:
-        parts.append(f"- {r.spec.experiment}, {r.spec.planner}, seed {r.spec.seed}, guess "
-                     f"{r.spec.feedback_guess}: {r.summary.failure}")  # fmt: skip
+    parts += ["## Failures", "", failures_section(records, limit=20)]
     parts += ["", "![chapter 6](chapter6.png)", ""]
     return "\n".join(parts)
 

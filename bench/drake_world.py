@@ -15,13 +15,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import platform
 import statistics
 import time
 from pathlib import Path
 
 from tqdm import tqdm
 
+from tamp.bench.machine import machine_line
 from tamp.executive.loop import ExecutiveConfig, run_episode
 from tamp.worlds.drake import DrakeConfig, DrakeWorld
 
@@ -62,7 +62,7 @@ def _median(rows: list[dict[str, object]], key: str) -> float:
     return statistics.median(float(r[key]) for r in rows)  # type: ignore[arg-type]
 
 
-def report(rows: list[dict[str, object]], args: argparse.Namespace, load: str) -> str:
+def report(rows: list[dict[str, object]], args: argparse.Namespace, machine: str) -> str:
     cpu_rtf = statistics.median(float(r["sim_time_s"]) / float(r["sim_cpu_s"]) for r in rows)  # type: ignore[arg-type]
     ok = sum(bool(r["success"]) for r in rows)
     head = (
@@ -75,7 +75,7 @@ def report(rows: list[dict[str, object]], args: argparse.Namespace, load: str) -
         f"`.venv/bin/python bench/drake_world.py --episodes {args.episodes} --pieces "
         f"{args.pieces} --seed {args.seed} -o {args.output}`",
         "",
-        f"Machine: {platform.machine()}, {load}. Planner tamp-htn (htn encoding), "
+        f"Machine: {machine}. Planner tamp-htn (htn encoding), "
         f"{args.pieces} pieces per episode, seeds {args.seed}..{args.seed + args.episodes - 1}.",
         "",
         f"**{ok} of {len(rows)} episodes succeeded.** Medians over the episodes: "
@@ -127,10 +127,8 @@ def main() -> None:
     for seed in tqdm(seeds, desc="episodes", unit="episode"):
         rows.append(one(args.pieces, seed, args.timeout))
         tqdm.write(json.dumps(rows[-1]))
-    with open("/proc/loadavg") as f:
-        load = f"load average {f.read().split()[0]} at the end"
     args.output.parent.mkdir(parents=True, exist_ok=True)
-    args.output.write_text(report(rows, args, load))
+    args.output.write_text(report(rows, args, machine_line()))
     print(f"wrote {args.output}")
 
 

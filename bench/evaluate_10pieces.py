@@ -19,8 +19,9 @@ from dataclasses import asdict
 from pathlib import Path
 
 from tamp import belief as bq
-from tamp.bench.episode_report import stats_table, summarise
+from tamp.bench.episode_report import failures_section, stats_table, summarise
 from tamp.bench.episodes import EpisodeRecord, EpisodeSpec, default_encoding, evaluate
+from tamp.bench.machine import machine_line
 from tamp.domain.params import Params
 from tamp.worlds.abstract import FaultConfig
 
@@ -56,7 +57,7 @@ def render(records: Sequence[EpisodeRecord], wall: float, episodes: int) -> str:
         f"`bench/evaluate_10pieces.py --episodes {episodes}`: {len(records)} episodes, "
         f"{wall:.0f} s wall time, seeds 0..{episodes - 1} (the same instances, tables and "
         f"users for both planners). Faults: {FAULTS.label}; forced failures: thesis. "
-        "Measured on a 2-core machine shared with other sessions, so times are pessimistic.",
+        f"Machine: {machine_line()}.",
         "",
         stats_table(stats),
         "",
@@ -71,11 +72,7 @@ def render(records: Sequence[EpisodeRecord], wall: float, episodes: int) -> str:
         "pose-miss): the shape kept, the piece shown again.",
         "",
     ]
-    failed = [r for r in records if not r.summary.success]
-    lines += ["## Failures", ""]
-    lines += [f"- {r.spec.planner}, seed {r.spec.seed}: {r.summary.failure}" for r in failed]
-    if not failed:
-        lines.append("No episode failed.")
+    lines += ["## Failures", "", failures_section(records, limit=20)]
     return "\n".join(lines) + "\n"
 
 

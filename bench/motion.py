@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import platform
 import statistics
 import tempfile
 import time
@@ -34,6 +33,7 @@ from typing import Any
 
 import numpy as np
 
+from tamp.bench.machine import machine_line
 from tamp.domain.generate import generate
 from tamp.motion import poses
 from tamp.motion.collision import check_path
@@ -230,8 +230,7 @@ def report(
         "",
         "Regenerate with `python bench/motion.py` (seeded: cycle i places the pieces of",
         f"`generate({PIECES}, seed=i)` and moves the first one into its cavity, 11 motions).",
-        f"Machine: {platform.machine()}, {os.cpu_count()} cores, shared with other jobs while",
-        "this ran, so the times are upper bounds of what an idle machine gives.",
+        f"Machine: {machine_line()}.",
         "",
         f"- cycles: {cycles}, completed: {cycles_ok} ({100 * cycles_ok / cycles:.0f} %);"
         f" motions planned: {len(ok)} of {len(rows)} attempted",

@@ -224,7 +224,8 @@ def failures_section(records: Sequence[EpisodeRecord], limit: int = 10) -> str:
         return "No episode failed."
     lines = [f"{len(failed)} episode(s) failed; the first {min(limit, len(failed))}:", ""]
     for r in failed[:limit]:
-        lines.append(f"- {r.summary.instance} ({r.spec.planner}, {r.spec.faults.label}, "
+        where = f"{r.spec.experiment}, " if r.spec.experiment else ""
+        lines.append(f"- {where}{r.summary.instance} ({r.spec.planner}, {r.spec.faults.label}, "
                      f"guess {r.spec.feedback_guess}): {r.summary.failure}")  # fmt: skip
     return "\n".join(lines)
 
