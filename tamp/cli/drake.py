@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 import time
 from collections.abc import Sequence
@@ -57,7 +56,6 @@ def run_drake(args: argparse.Namespace) -> int:
 
     from tamp.executive.loop import ExecutiveConfig, run_episode
     from tamp.executive.timeline import format_summary, format_timeline
-    from tamp.io import write_atomic
     from tamp.planners.results import PlanResult
     from tamp.planners.runner import solve
     from tamp.worlds.drake import DrakeConfig, DrakeWorld, ProgressWorld
@@ -102,7 +100,7 @@ def run_drake(args: argparse.Namespace) -> int:
 
             episode = run_episode(ProgressWorld(world, bar), executive, solve_counted)
     wall = time.perf_counter() - start
-    write_atomic(log, json.dumps(episode.to_json(), indent=1) + "\n")
+    episode.write(log)
     if not args.quiet:
         print(format_timeline(episode))
         print()

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import itertools
-import json
 import shlex
 import sys
 from pathlib import Path
@@ -27,7 +26,7 @@ from tamp.cli.common import (
     words,
 )
 from tamp.errors import TampError
-from tamp.io import check_writable, write_atomic
+from tamp.io import check_writable
 
 
 def _add_common(p: argparse.ArgumentParser, many: bool) -> None:
@@ -178,7 +177,7 @@ def run_run(args: argparse.Namespace) -> int:
         print()
     print(format_summary(episode.summary))
     if args.log is not None:
-        write_atomic(args.log, json.dumps(episode.to_json(), indent=1) + "\n")
+        episode.write(args.log)
         print(f"wrote {args.log}")
     return EXIT_OK if episode.summary.success else EXIT_FAILED
 

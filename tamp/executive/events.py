@@ -14,6 +14,7 @@ from typing import Any
 
 from tamp.domain.actions import Action
 from tamp.domain.instance import Instance
+from tamp.io import write_atomic
 from tamp.planners.results import plan_to_json
 
 
@@ -135,9 +136,8 @@ class Episode:
         return {"summary": asdict(self.summary), "events": [event_json(e) for e in self.events]}
 
     def write(self, path: str | Path) -> None:
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(json.dumps(self.to_json(), indent=1) + "\n")
+        """The event log as JSON, written atomically (the old file or the new, never half)."""
+        write_atomic(path, json.dumps(self.to_json(), indent=1) + "\n")
 
 
 def event_json(event: Event) -> dict[str, Any]:

@@ -20,6 +20,7 @@ import numpy as np
 
 from tamp.domain.shapes import SHAPE_IDS
 from tamp.errors import TampError
+from tamp.io import write_atomic
 from tamp.motion.model import held_pose_in_tcp
 from tamp.motion.station_geometry import vec
 from tamp.motion.types import Arm, HeldPiece, Motion, MotionState, PoseKind
@@ -116,8 +117,7 @@ def show_motion(
     meshcat.StopRecording()
     meshcat.PublishRecording()
     if html is not None:
-        html.parent.mkdir(parents=True, exist_ok=True)
-        html.write_text(meshcat.StaticHtml())
+        write_atomic(html, meshcat.StaticHtml())
     url = str(meshcat.web_url())
     if serve_s is None:
         try:

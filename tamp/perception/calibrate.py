@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 
 from tamp.domain.shapes import SHAPE_IDS
+from tamp.io import write_atomic
 from tamp.perception.camera import KinectNoise
 from tamp.perception.measure import PieceTrial, show_trial, similarity_stats, table_trial
 from tamp.perception.pipeline import Pipeline
@@ -99,6 +100,5 @@ def calibrate(layouts: int = 60, shows: int = 150, seed: int = 0) -> dict[str, A
 
 
 def write_model(model: dict[str, Any], path: Path = MODEL_PATH) -> Path:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(model, indent=1) + "\n")
+    write_atomic(path, json.dumps(model, indent=1) + "\n")
     return path

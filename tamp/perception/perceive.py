@@ -23,6 +23,7 @@ import numpy.typing as npt
 from tamp.domain.colours import COLOUR_RGB
 from tamp.domain.shapes import SHAPE_IDS, get_shape
 from tamp.errors import TampError
+from tamp.io import write_atomic
 from tamp.perception.camera import Frame, KinectNoise, StationCamera, noisy_frames
 from tamp.perception.observation import HeldView, TableView, ViewKind
 from tamp.perception.pipeline import Pipeline, PipelineConfig, Result
@@ -120,7 +121,7 @@ def run_perceive(
     if expected is not None:
         doc["expected"] = [round(float(v), 6) for v in expected]
     path = out_dir / "observation.json"
-    path.write_text(json.dumps(doc, indent=1) + "\n")
+    write_atomic(path, json.dumps(doc, indent=1) + "\n")
     return PerceiveReport(result.view, (*files, path), result.timings)
 
 

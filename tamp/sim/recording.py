@@ -32,6 +32,7 @@ from pydrake.geometry import (
 from pydrake.systems.framework import DiagramBuilder
 
 from tamp.errors import TampError
+from tamp.io import write_atomic
 
 PUBLISH_PERIOD = 1.0 / 30.0
 """s of simulated time between two published (and recorded) frames."""
@@ -103,6 +104,5 @@ class Recorder:
         target: Any = np.array(REPLAY_CAMERA_TARGET)
         self.meshcat.SetCameraPose(eye, target)
         html = self_contained(self.meshcat.StaticHtml())
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(html)
+        write_atomic(path, html)  # a 20 MB page: never left half-written
         return ReplayFile(path, len(html.encode()))
