@@ -185,12 +185,20 @@ def add_noise(p: argparse.ArgumentParser, help_text: str) -> None:
     )  # fmt: skip
 
 
-def add_planner(p: argparse.ArgumentParser, default: str | None) -> None:
-    """``--planner NAME``, required when there is no default."""
+def add_planner(
+    p: argparse.ArgumentParser, default: str | None, default_text: str | None = None
+) -> None:
+    """``--planner NAME``, required when there is no default. With ``default_text`` the
+    default depends on other options: the value stays None and the help names the rule."""
     from tamp.planners.registry import PLANNERS
 
     names = ", ".join(PLANNERS)
-    if default is None:
+    if default_text is not None:
+        p.add_argument(
+            "--planner", default=None, choices=list(PLANNERS), metavar="NAME",
+            help=f"planner name (default {default_text}): {names}",
+        )  # fmt: skip
+    elif default is None:
         p.add_argument(
             "--planner", required=True, choices=list(PLANNERS), metavar="NAME",
             help="planner name: " + names,

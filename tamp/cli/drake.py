@@ -17,7 +17,8 @@ if TYPE_CHECKING:
 
 DEFAULT_RECORD = Path("build/episode.html")
 DEFAULT_LOG = Path("build/episode-log.json")
-DEFAULT_PLANNER = "tamp-htn"
+DRAKE_PLANNER = "tamp-htn"
+"""The Drake world's default planner: optimal, and fast enough to plan ten pieces in a second."""
 
 
 def add_drake_options(p: argparse.ArgumentParser) -> None:
@@ -47,13 +48,10 @@ def _terminal_ask(blob: str, guess: str, candidates: Sequence[str]) -> str:
         print(f"  not one of {', '.join(candidates)}")
 
 
-def _given(option: str) -> bool:
-    return any(a == option or a.startswith(option + "=") for a in sys.argv[1:])
-
-
 def run_drake(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
+    from tamp.bench.episodes import default_encoding
     from tamp.executive.loop import ExecutiveConfig, run_episode
     from tamp.executive.timeline import format_summary, format_timeline
     from tamp.planners.results import PlanResult
@@ -64,8 +62,8 @@ def run_drake(args: argparse.Namespace) -> int:
         raise TampError(
             "--world drake builds its instance from pixels: give --pieces, not --instance"
         )
-    planner = args.planner if _given("--planner") else DEFAULT_PLANNER
-    encoding = args.encoding or "htn"
+    planner = args.planner or DRAKE_PLANNER
+    encoding = args.encoding or default_encoding(planner)
     log = args.log or DEFAULT_LOG
     record = args.record or DEFAULT_RECORD
     config = DrakeConfig(

@@ -25,8 +25,12 @@ from tamp.cli.common import (
     seed,
     words,
 )
+from tamp.cli.drake import DRAKE_PLANNER
 from tamp.errors import TampError
 from tamp.io import check_writable
+
+ABSTRACT_PLANNER = "fast-downward"
+"""The abstract world's default planner: satisficing, the thesis's choice for its experiments."""
 
 
 def _add_common(p: argparse.ArgumentParser, many: bool) -> None:
@@ -108,7 +112,7 @@ def add_run_parser(subparsers: SubParsers) -> argparse.ArgumentParser:
         "--seed", type=seed, default=0,
         help="seeds the generated instance and the world's randomness (default 0)",
     )  # fmt: skip
-    add_planner(r, default="fast-downward")
+    add_planner(r, None, f"{ABSTRACT_PLANNER}; {DRAKE_PLANNER} with --world drake")
     r.add_argument(
         "--encoding", choices=ENCODINGS, default=None,
         help="classical or htn (default: classical where the planner takes it, else htn)",
@@ -159,9 +163,10 @@ def run_run(args: argparse.Namespace) -> int:
         pose_failures=args.pose_errors,
         pose_softness=args.pose_softness,
     )
-    encoding = args.encoding or default_encoding(args.planner)
+    planner = args.planner or ABSTRACT_PLANNER
+    encoding = args.encoding or default_encoding(planner)
     config = ExecutiveConfig(
-        planner=args.planner,
+        planner=planner,
         encoding=encoding,
         timeout_s=args.timeout,
         max_replans=args.max_replans,
@@ -169,7 +174,7 @@ def run_run(args: argparse.Namespace) -> int:
     )
     from tamp.cli.status import live_status
 
-    what = f"episode of {inst.n} pieces, {args.planner}, limit {args.timeout:g} s per plan"
+    what = f"episode of {inst.n} pieces, {planner}, limit {args.timeout:g} s per plan"
     with live_status(what):
         episode = run_episode(AbstractWorld(inst, args.seed, faults), config)
     if not args.quiet:

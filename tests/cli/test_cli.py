@@ -210,3 +210,17 @@ def test_help_and_planners_load_no_planner_and_no_drake(argv: list[str]) -> None
     )
     assert r.returncode == 0, r.stderr
     assert r.stdout.splitlines()[-1] == "[]"
+
+
+@pytest.mark.parametrize(
+    ("extra", "planner", "encoding"),
+    [([], "fast-downward", "classical"), (["--planner", "tamp-htn"], "tamp-htn", "htn")],
+)
+def test_run_plans_with_the_planner_asked_for_or_the_worlds_default(
+    tmp_path: Path, extra: list[str], planner: str, encoding: str
+) -> None:
+    log = tmp_path / "log.json"
+    argv = ["run", "--pieces", "1", "--seed", "3", "--quiet", "--log", str(log), *extra]
+    assert main(argv) == EXIT_OK
+    plans = [e for e in json.loads(log.read_text())["events"] if e["kind"] == "plan"]
+    assert plans and {(e["planner"], e["encoding"]) for e in plans} == {(planner, encoding)}

@@ -76,7 +76,10 @@ def test_tamp_run_drake_writes_the_log_and_replay_and_counts_actions_of_the_plan
     argv = ["run", "--world", "drake", "--pieces", "1", "--seed", str(ONE_PIECE_SEED)]
     assert main([*argv, "--log", str(log), "--record", str(replay)]) == 0
     out, err = capsys.readouterr()
-    summary = json.loads(log.read_text())["summary"]
+    logged = json.loads(log.read_text())
+    summary = logged["summary"]
+    plans = [e for e in logged["events"] if e["kind"] == "plan"]
+    assert [(e["planner"], e["encoding"]) for e in plans] == [("tamp-htn", "htn")]
     assert summary["success"] and summary["replans"] == 0
     n = summary["actions"]
     assert f"{n}/{n} " in err  # the bar's last state: every action of the one plan done
