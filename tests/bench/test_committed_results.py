@@ -21,7 +21,7 @@ import pytest
 from tamp.bench.episode_report import stats_table, summarise
 from tamp.bench.episodes import evaluate, run_spec
 from tamp.bench.experiment import Settings, plan_runs, run_job
-from tamp.bench.suite import Suite
+from tamp.bench.suite import Suite, load_suite
 from tamp.domain.examples import example
 from tamp.domain.generate import generate
 from tamp.planners.registry import Encoding
@@ -143,3 +143,23 @@ def test_aries_suite_row_reruns() -> None:
     assert suite.points[0].instance().S.tolist() == generate(1, 1000).S.tolist()
     (r,) = _rerun(suite, "fast-downward-opt", "classical")
     assert row["fd-opt cost"] == f"{r['cost']:.4f}"
+
+
+def test_standard_comparison_reruns_its_two_piece_instance_of_seed_1() -> None:
+    committed = {}
+    for line in (RESULTS / "standard" / "runs.jsonl").read_text().splitlines():
+        r = json.loads(line)
+        committed[r["algorithm"], r["problem"]] = r
+    suite = load_suite(ROOT / "bench" / "suites" / "standard.yaml")
+    point = next(p for p in suite.points if (p.pieces, p.seed) == (2, 1))
+    suite = replace(suite, points=(point,))
+    settings = Settings(suite=suite, planners=suite.planners, encodings=suite.encodings,
+                        timeout=suite.timeout, memory_mb=None, outdir=ROOT / "unused")  # fmt: skip
+    fresh = [run_job(job) for job in plan_runs(settings).jobs]
+    assert len(fresh) == len(suite.planners)  # each planner on the one encoding it takes
+    for r in fresh:
+        old = committed[r["algorithm"], r["problem"]]
+        assert (r["status"], r["plan_length"]) == (old["status"], old["plan_length"]), r[
+            "algorithm"
+        ]
+        assert r["cost"] == pytest.approx(old["cost"], abs=1e-6), r["algorithm"]
