@@ -171,12 +171,25 @@ def _fsync_dir(path: Path) -> None:
             os.close(fd)
 
 
+def _umask() -> int:
+    """The process's umask. Linux reports it in /proc; elsewhere it is read by setting it,
+    which for an instant would give another thread's new files the wrong mode."""
+    with contextlib.suppress(OSError, ValueError, IndexError):
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("Umask:"):
+                return int(line.split()[1], 8)
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
 def write_atomic(path: str | Path, data: str | bytes) -> Path:
     """Write ``data`` to ``path`` so that it holds the old bytes or the new, never a mix.
 
     The temporary file is created exclusively under a random name in the same directory
     (``tempfile.mkstemp``: ``O_CREAT | O_EXCL``, so a planted symlink is refused, not
-    followed), fsynced, then renamed over ``path``.
+    followed), given the mode ``open`` would have (mkstemp makes it private), fsynced,
+    then renamed over ``path``.
     """
     target = Path(path)
     raw = data.encode("utf-8") if isinstance(data, str) else data
@@ -186,6 +199,7 @@ def write_atomic(path: str | Path, data: str | bytes) -> Path:
     except OSError as e:
         raise OutputError(str(target), f"cannot write: {e.strerror}") from None
     try:
+        os.fchmod(fd, 0o666 & ~_umask())
         with os.fdopen(fd, "wb") as f:
             f.write(raw)
             f.flush()
@@ -237,6 +251,7 @@ def atomic_directory(path: str | Path, allowed: frozenset[str] | None = None) ->
     except OSError as e:
         raise OutputError(str(target), f"cannot write: {e.strerror}") from None
     try:
+        tmp.chmod(0o777 & ~_umask())  # mkdtemp makes it private; mkdir would not
         yield tmp
         for child in tmp.iterdir():
             with contextlib.suppress(OSError):

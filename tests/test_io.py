@@ -160,6 +160,20 @@ def test_write_atomic_never_follows_a_planted_symlink(tmp_path: Path) -> None:
     assert (tmp_path / "out.json").read_text() == "new"
 
 
+@pytest.mark.parametrize("umask", [0o022, 0o077])
+def test_atomic_outputs_get_the_mode_open_and_mkdir_would_give(tmp_path: Path, umask: int) -> None:
+    # mkstemp and mkdtemp make private files; an output must not stay unreadable to others.
+    old = os.umask(umask)
+    try:
+        written = tio.write_atomic(tmp_path / "out.json", "{}")
+        with tio.atomic_directory(tmp_path / "set") as d:
+            (d / "a.txt").write_text("a")
+    finally:
+        os.umask(old)
+    assert written.stat().st_mode & 0o777 == 0o666 & ~umask
+    assert (tmp_path / "set").stat().st_mode & 0o777 == 0o777 & ~umask
+
+
 def test_export_crash_between_writes_leaves_the_old_set(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
