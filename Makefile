@@ -51,8 +51,8 @@ view: $(STAMP)
 	$(BIN)/tamp view
 
 bench: $(STAMP)
-	$(BIN)/python bench/planners.py --timeout 20
-	$(BIN)/python bench/htn_engine.py --timeout 20
+	$(BIN)/python bench/planners.py
+	$(BIN)/python bench/htn_engine.py
 	$(BIN)/python bench/aries_suite.py
 	$(BIN)/python bench/compare.py
 	$(BIN)/python bench/chapter6.py --episodes 10

@@ -55,7 +55,7 @@ def suite(sizes: list[int], seeds: int, timeout: float) -> Suite:
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--timeout", type=float, default=60.0, help="seconds per run")
+    parser.add_argument("--timeout", type=float, default=20.0, help="seconds per run (default 20)")
     parser.add_argument("--sizes", default="1,2,4,6,8,10", help="comma-separated piece counts")
     parser.add_argument("--seeds", type=int, default=5, help="instances per size")
     parser.add_argument("--jobs", type=int, default=1, help="runs at once (default 1)")
