@@ -17,7 +17,7 @@ average and a Gaussian of sigma 1, Algorithm 5, rectified Algorithm 6):
    --repeat-scenes of them observed --repeats times (rotation repeatability);
 4. the ten cavities presented by the catcher (IK), once each;
 5. time per frame of each stage in a stream (one new frame into a full window), on this
-   machine (shared: the load average is recorded).
+   machine (the load average is recorded).
 """
 
 from __future__ import annotations
@@ -525,9 +525,9 @@ def markdown(result: dict[str, Any], args: argparse.Namespace) -> str:
         "",
         "A stream: one new frame into a full 5-frame window, per stage, over the "
         f"{args.layouts} layouts (median / p95, ms): the wall-clock time, and the CPU time "
-        f"the process spent (all its threads). This machine: {tim['cores']} cores shared "
-        f"with other jobs (load average {load} at the end of the run), so the wall-clock "
-        "figures are upper bounds; the CPU figures are the cost of the work itself.",
+        f"the process spent (all its threads). This machine: {tim['cores']} cores, load average "
+        f"{load} at the end of the run; where other jobs share the cores the wall-clock "
+        "figures are upper bounds, and the CPU figures are the cost of the work itself.",
         "",
         "| stage | wall median | wall p95 | CPU median | CPU p95 | whole 5-frame window, "
         "wall median |",
