@@ -162,9 +162,11 @@ def load_json(path: str | Path, limit: int = MAX_INPUT_BYTES) -> Any:
 # ----------------------------------------------------------------------------- writing
 
 
-def _fsync_dir(path: Path) -> None:
+def fsync_path(path: Path) -> None:
+    """Make a file's bytes, or a directory's entries (a new or renamed file in it), durable;
+    best effort, as some filesystems refuse to fsync a directory."""
     with contextlib.suppress(OSError):
-        fd = os.open(path, os.O_RDONLY | os.O_DIRECTORY)
+        fd = os.open(path, os.O_RDONLY)
         try:
             os.fsync(fd)
         finally:
@@ -211,7 +213,7 @@ def write_atomic(path: str | Path, data: str | bytes) -> Path:
         if isinstance(e, OSError):
             raise OutputError(str(target), f"cannot write: {e.strerror}") from None
         raise
-    _fsync_dir(target.parent)
+    fsync_path(target.parent)
     return target
 
 
@@ -254,13 +256,8 @@ def atomic_directory(path: str | Path, allowed: frozenset[str] | None = None) ->
         tmp.chmod(0o777 & ~_umask())  # mkdtemp makes it private; mkdir would not
         yield tmp
         for child in tmp.iterdir():
-            with contextlib.suppress(OSError):
-                fd = os.open(child, os.O_RDONLY)
-                try:
-                    os.fsync(fd)
-                finally:
-                    os.close(fd)
-        _fsync_dir(tmp)
+            fsync_path(child)
+        fsync_path(tmp)
         if not target.exists():
             os.rename(tmp, target)
         elif _exchange(tmp, target):
@@ -270,7 +267,7 @@ def atomic_directory(path: str | Path, allowed: frozenset[str] | None = None) ->
             os.rename(target, aside / "old")
             os.rename(tmp, target)
             shutil.rmtree(aside, ignore_errors=True)
-        _fsync_dir(target.parent)
+        fsync_path(target.parent)
     except OSError as e:
         shutil.rmtree(tmp, ignore_errors=True)
         raise OutputError(str(target), f"cannot write: {e.strerror}") from None

@@ -16,7 +16,6 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import sys
 import time
 from collections.abc import Iterator, Sequence
 from dataclasses import asdict, dataclass, field, replace
@@ -24,11 +23,10 @@ from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
-from tqdm import tqdm
 
 from tamp.belief.state import without_pieces
 from tamp.bench.executors import AllowedToFork, Done, check_executors, map_unordered, map_values
-from tamp.bench.runlog import RunLog, read_runs
+from tamp.bench.runlog import log_as_finished, progress_bar, read_runs
 from tamp.domain.generate import generate
 from tamp.domain.instance import COLOURS, Instance
 from tamp.domain.params import FeedbackGuess, Params
@@ -302,18 +300,12 @@ def run_episodes(
     }
     todo = [s for s in specs if s.run_id not in done]
     reused = len(done)
-    lost: list[str] = []
-    counts = {"success": 0, "failed": 0}
-    with RunLog(path) as log, _bar(len(todo), reused, progress) as bar:
-        for item in _execute(todo, jobs, scheduler):
-            if item.value is None:
-                lost.append(f"{item.item.run_id}: {item.error}")
-            else:
-                log.append(item.value.to_json())
-                done[item.item.run_id] = item.value
-                counts["success" if item.value.summary.success else "failed"] += 1
-            bar.set_postfix(counts, refresh=False)
-            bar.update(1)
+    bar = progress_bar(len(todo), "episodes", "ep", reused, progress)
+    new, lost = log_as_finished(
+        path, _execute(todo, jobs, scheduler), bar, to_record=EpisodeRecord.to_json,
+        succeeded=lambda r: r.summary.success, ok_label="success",
+    )  # fmt: skip
+    done |= new
     records = tuple(done[i] for i in ids if i in done)
     wall = time.perf_counter() - start
     total = _total_wall_time(outdir) + (wall if todo else 0.0)
@@ -337,11 +329,3 @@ def _execute(
     # Dask workers are daemons: let them fork the planner processes (AllowedToFork).
     work = run_spec if scheduler is None else AllowedToFork(run_spec)
     yield from map_unordered(work, todo, jobs, scheduler)
-
-
-def _bar(total: int, reused: int, progress: bool) -> tqdm[Any]:
-    desc = "episodes" + (f" ({reused} done before)" if reused else "")
-    return tqdm(
-        total=total, desc=desc, unit="ep", disable=not progress, file=sys.stderr,
-        dynamic_ncols=True,
-    )  # fmt: skip

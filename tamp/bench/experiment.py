@@ -13,17 +13,14 @@ import datetime as dt
 import json
 import shutil
 import socket
-import sys
 import time
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from tqdm import tqdm
-
 from tamp.bench.executors import Done, map_unordered
-from tamp.bench.runlog import RunLog, read_runs
+from tamp.bench.runlog import log_as_finished, progress_bar, read_runs
 from tamp.bench.suite import DOMAIN, Point, Suite, SuiteError
 from tamp.domain.instance import dumps, loads
 from tamp.errors import TampError
@@ -295,20 +292,14 @@ def run_experiment(settings: Settings, plan: Plan | None = None) -> Outcome:
     wanted = {j.run_id for j in plan.jobs}
     todo = [j for j in plan.jobs if j.run_id not in done]
     reused = len(wanted & done.keys())
-    lost: list[str] = []
-    counts = {"solved": 0, "failed": 0}
-    with RunLog(path) as log, _bar(settings, len(todo), reused) as bar:
-        for item in _execute(settings, todo):
-            if item.value is None:
-                lost.append(f"{item.item.run_id}: {item.error}")
-                counts["failed"] += 1
-            else:
-                log.append(item.value)
-                done[item.item.run_id] = item.value
-                solved = Status(item.value["status"]).has_plan
-                counts["solved" if solved else "failed"] += 1
-            bar.set_postfix(counts, refresh=False)
-            bar.update(1)
+    bar = progress_bar(
+        len(todo), f"compare {settings.suite.name}", "run", reused, settings.progress
+    )
+    new, lost = log_as_finished(
+        path, _execute(settings, todo), bar, to_record=dict,  # records already
+        succeeded=lambda r: Status(r["status"]).has_plan, ok_label="solved",
+    )  # fmt: skip
+    done |= new
     records = tuple(done[j.run_id] for j in plan.jobs if j.run_id in done)
     wall = time.perf_counter() - start
     if todo:  # the experiment's wall time, summed over the calls that ran something
@@ -330,17 +321,3 @@ def _execute(settings: Settings, todo: Sequence[Job]) -> Iterator[Done[Job, dict
     for done in map_unordered(execute, todo, settings.jobs, settings.scheduler, arg=Job.task):
         value = None if done.value is None else record_of(done.item, done.value)
         yield Done(done.item, value, done.error)
-
-
-def _bar(settings: Settings, total: int, reused: int) -> tqdm[Any]:
-    desc = f"compare {settings.suite.name}"
-    if reused:
-        desc += f" ({reused} done before)"
-    return tqdm(
-        total=total,
-        desc=desc,
-        unit="run",
-        disable=not settings.progress,
-        file=sys.stderr,
-        dynamic_ncols=True,
-    )

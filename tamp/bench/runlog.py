@@ -9,11 +9,19 @@ append.
 
 from __future__ import annotations
 
-import contextlib
 import json
 import os
+import sys
+from collections.abc import Callable, Iterable
 from pathlib import Path
-from typing import Any, TextIO
+from typing import Any, TextIO, TypeVar
+
+from tqdm import tqdm
+
+from tamp.bench.executors import Done
+from tamp.io import fsync_path
+
+V = TypeVar("V")
 
 
 def read_runs(path: Path) -> list[dict[str, Any]]:
@@ -52,7 +60,7 @@ class RunLog:
         self.path = path
         _repair_tail(path)
         self._file: TextIO = path.open("a", encoding="utf-8")
-        _fsync_dir(path.parent)
+        fsync_path(path.parent)  # the new file's directory entry too
 
     def append(self, record: dict[str, Any]) -> None:
         self._file.write(json.dumps(record, separators=(",", ":")) + "\n")
@@ -69,11 +77,40 @@ class RunLog:
         self.close()
 
 
-def _fsync_dir(path: Path) -> None:
-    """Make a new file's directory entry durable too."""
-    with contextlib.suppress(OSError):
-        fd = os.open(path, os.O_RDONLY)
-        try:
-            os.fsync(fd)
-        finally:
-            os.close(fd)
+def progress_bar(total: int, desc: str, unit: str, reused: int, enabled: bool) -> tqdm[Any]:
+    """A harness call's bar: the runs still to do, and how many the log held already."""
+    desc += f" ({reused} done before)" if reused else ""
+    return tqdm(
+        total=total, desc=desc, unit=unit, disable=not enabled, file=sys.stderr,
+        dynamic_ncols=True,
+    )  # fmt: skip
+
+
+def log_as_finished(
+    path: Path,
+    finished: Iterable[Done[Any, V]],
+    bar: tqdm[Any],
+    to_record: Callable[[V], dict[str, Any]],
+    succeeded: Callable[[V], bool],
+    ok_label: str,
+) -> tuple[dict[str, V], list[str]]:
+    """Append each finished run's record to the run log at ``path`` the moment it comes, and
+    move ``bar`` with the counts (a run that could not execute counts as failed). Returns the
+    new values by ``run_id`` (the items' attribute), and the runs that could not execute as
+    ``"run_id: error"``: they are not logged, so a resumed call runs them again."""
+    new: dict[str, V] = {}
+    lost: list[str] = []
+    counts = {ok_label: 0, "failed": 0}
+    with RunLog(path) as log, bar:
+        for done in finished:
+            run_id = done.item.run_id
+            if done.value is None:
+                lost.append(f"{run_id}: {done.error}")
+                counts["failed"] += 1
+            else:
+                log.append(to_record(done.value))
+                new[run_id] = done.value
+                counts[ok_label if succeeded(done.value) else "failed"] += 1
+            bar.set_postfix(counts, refresh=False)
+            bar.update(1)
+    return new, lost

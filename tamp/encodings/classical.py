@@ -43,7 +43,6 @@ from tamp.encodings.scale import cost_scale
 from tamp.encodings.split import split_costs
 
 PICKER_TARGETS = ("neutral", "show")
-PICKER_POSES = PICKER_POSE_NAMES  # as PDDL objects, named as the poses
 TYPES = ("robot", "pose", "blob", "shape", "klevel", "mlevel", "context", "step")
 
 
@@ -209,7 +208,7 @@ def _objects(
     """Every object, by name: arms, poses, blobs, shapes, levels, contexts and steps."""
     names: tuple[tuple[str, list[str]], ...] = (
         ("robot", ["picker", "catcher"]),
-        ("pose", [*PICKER_POSES, *(cavity(s) for s in _cavity_shapes(inst))]),
+        ("pose", [*PICKER_POSE_NAMES, *(cavity(s) for s in _cavity_shapes(inst))]),
         ("blob", [b.id for b in inst.blobs]),
         ("shape", [s.id for s in inst.shapes]),
         ("klevel", [f"k{i}" for i in range(lv.k_max + 1)]),
@@ -228,7 +227,7 @@ def _objects(
 def _static_facts(d: _Declared) -> None:
     """The arms' moves, the cavities, the level ladders with their costs, and the steps."""
     f, o, p, cost = d.f, d.o, d.inst.params, d.cost
-    for src in PICKER_POSES:
+    for src in PICKER_POSE_NAMES:  # PDDL objects named as the poses
         for dst in PICKER_TARGETS:
             if src != dst:
                 d.init(f["move"](o["picker"], o[src], o[dst]))

@@ -234,11 +234,10 @@ class AbstractWorld:
         )
         return float(np.linalg.norm(estimate - truth))
 
-    def _pose_miss(self, blob: str) -> str:
-        """Draw whether the insertion misses on pose; the reason, or "" when it goes in."""
+    def _pose_miss(self, blob: str, rot_error: float) -> str:
+        """Draw whether the insertion misses on pose, given the held piece's rotation error;
+        the reason, or "" when it goes in."""
         p, cfg = self.instance.params, self.config
-        truth = self._truth[blob]
-        rot_error = self._rotation_error(blob, truth.shape)
         r_xyz, r_rot = self._grasp_error / p.delta, rot_error / p.alpha_deg
 
         def f(r: float) -> float:
@@ -287,12 +286,13 @@ class AbstractWorld:
             return Outcome(False, message=f"cannot insert {blob}: not held")
         if self._truth[blob].shape != shape:
             return Outcome(False, message=f"{blob} does not fit the {shape} cavity")
+        rot_error = self._rotation_error(blob, shape)  # inf when the piece was never shown
         if self.config.pose_failures:
-            miss = self._pose_miss(blob)
+            miss = self._pose_miss(blob, rot_error)
             if miss:
                 return Outcome(False, message=miss, pose_error=True)
-        # The spec's insert ignores the rotation; eps_rot bounds how often it is off.
-        off = self._rotation_error(blob, shape) > self.instance.params.alpha_deg
         self._holding = None
         self._remaining.discard(shape)
-        return Outcome(True, rotation_miss=bool(self._rotations) and off)
+        # The spec's insert ignores the rotation; eps_rot bounds how often it is off.
+        off = math.isfinite(rot_error) and rot_error > self.instance.params.alpha_deg
+        return Outcome(True, rotation_miss=off)

@@ -332,11 +332,7 @@ class DrakeWorld:
             case ShowBlob(blob=blob):
                 return self._show(blob)
             case ReceiveFeedback(blob=blob, shape=guess):
-                label = self.sim.held_piece()
-                outcome = self._feedback(blob, guess)
-                if label is None or outcome.answer is None:
-                    return outcome
-                return replace(outcome, wrong_answer=outcome.answer != self.sim.shape_of(label))
+                return self._feedback(blob, guess)
             case Insert(blob=blob, shape=shape):
                 return self._insert(blob, shape)
             case _:
@@ -354,7 +350,7 @@ class DrakeWorld:
         return Outcome(True)
 
     def _pick(self, action: Pick) -> Outcome:
-        blob = action.args[0]
+        blob = action.blob
         if self._held is not None or blob not in self._blobs:
             return Outcome(False, message=f"cannot pick {blob}: not on the table or hand full")
         self._move(Arm.PICKER, Target.pre_grasp(blob))
@@ -413,13 +409,14 @@ class DrakeWorld:
         if self._held_blob != blob or label is None:
             return Outcome(False, message=f"{blob} is not held before the user")
         candidates = self._candidates(blob)
-        if self.ask is not None:
-            return Outcome(True, answer=self.ask(blob, guess, candidates))
         true = self.sim.shape_of(label)
+        if self.ask is not None:
+            answer = self.ask(blob, guess, candidates)
+            return Outcome(True, answer=answer, wrong_answer=answer != true)
         wrong = sorted(s for s in candidates if s != true)
         lie, pick = self._rng_user.random(2)
         if wrong and lie < self.config.wrong_answer_rate:
-            return Outcome(True, answer=wrong[int(pick * len(wrong))])
+            return Outcome(True, answer=wrong[int(pick * len(wrong))], wrong_answer=True)
         return Outcome(True, answer=true)
 
     def _insert(self, blob: str, shape: str) -> Outcome:

@@ -4,17 +4,13 @@ plots and the CLI."""
 from __future__ import annotations
 
 import argparse
-import contextlib
 import json
-import os
-import signal
 import subprocess
 import sys
-import time
+from collections.abc import Callable
 from dataclasses import asdict
 from pathlib import Path
 
-import psutil
 import pytest
 
 from tamp.bench.episode_report import compare_guesses, render_report, summarise, write_report
@@ -188,29 +184,14 @@ def test_a_failed_episode_keeps_its_log_and_the_instance_it_could_not_plan(
     assert json.loads(log.read_text())["summary"]["failure"].startswith("replanning budget")
 
 
-def test_evaluate_resumes_after_sigkill_losing_and_duplicating_nothing(tmp_path: Path) -> None:
+def test_evaluate_resumes_after_sigkill_losing_and_duplicating_nothing(
+    tmp_path: Path, kill_after: Callable[..., str]
+) -> None:
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "tamp", "evaluate", "--pieces", "1", "--episodes", "4",
            "-o", str(out), "--no-progress"]  # fmt: skip
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     log = out / EPISODES_FILE
-    deadline = time.monotonic() + 90
-    family: list[psutil.Process] = []
-    while time.monotonic() < deadline:
-        with contextlib.suppress(psutil.Error):
-            family = psutil.Process(proc.pid).children(recursive=True)
-        if log.exists() and log.read_text().count("\n") >= 1:
-            break
-        time.sleep(0.02)
-    else:
-        proc.kill()
-        pytest.fail("the evaluation did not record an episode in time")
-    os.kill(proc.pid, signal.SIGKILL)
-    proc.wait()
-    for p in family:  # the planner children, orphaned by the kill
-        with contextlib.suppress(psutil.Error):
-            p.kill()
-    before = log.read_text()
+    before = kill_after(cmd, log, 1, 90)
     done_before = len(read_runs(log))
     assert 1 <= done_before < 4
 

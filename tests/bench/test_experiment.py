@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import contextlib
 import json
-import os
-import signal
 import subprocess
 import sys
 import threading
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -127,28 +126,14 @@ def test_unsupported_pairs_are_not_run(tmp_path: Path) -> None:
         plan_runs(_settings(tmp_path, planners=("aries",), encodings=("classical",)))
 
 
-def test_resume_after_sigkill_loses_and_duplicates_nothing(tmp_path: Path) -> None:
+def test_resume_after_sigkill_loses_and_duplicates_nothing(
+    tmp_path: Path, kill_after: Callable[..., str]
+) -> None:
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "tamp", "compare", str(SMOKE), "-o", str(out), "--no-progress"]
     expected = {j.run_id for j in plan_runs(_settings(out, suite=load_suite(SMOKE))).jobs}
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     runs = out / RUNS_FILE
-    deadline = time.monotonic() + 60
-    family: list[psutil.Process] = []
-    while time.monotonic() < deadline:
-        family = psutil.Process(proc.pid).children(recursive=True)
-        if runs.exists() and runs.read_text().count("\n") >= 3:
-            break
-        time.sleep(0.02)
-    else:
-        proc.kill()
-        pytest.fail("the experiment did not record 3 runs in time")
-    os.kill(proc.pid, signal.SIGKILL)
-    proc.wait()
-    for p in family:  # the pool workers, orphaned by the kill
-        with contextlib.suppress(psutil.Error):
-            p.kill()
-    before = runs.read_text()
+    before = kill_after(cmd, runs, 3, 60)
     done_before = [r["run_id"] for r in read_runs(runs)]
     assert 3 <= len(done_before) < len(expected)
 
