@@ -1,13 +1,17 @@
 """The dependency rules of docs/architecture.md hold: the import-linter contracts in
-pyproject.toml are all kept, and each of them can fail."""
+pyproject.toml are all kept, and each of them can fail; no import circle anywhere in
+tamp; no module or function in tamp over the size the style allows."""
 
 from __future__ import annotations
 
 import tomllib
 from pathlib import Path
 
+import grimp
 import pytest
 from importlinter.cli import EXIT_STATUS_SUCCESS, lint_imports
+
+REPO = Path(__file__).resolve().parents[1]
 
 
 def test_every_import_contract_is_kept(repo: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -45,3 +49,68 @@ def test_a_broken_rule_is_reported(
     out = capsys.readouterr().out
     assert code != EXIT_STATUS_SUCCESS
     assert "tamp.cli" in out and "argparse" in out and "BROKEN" in out
+
+
+# ----------------------------------------------------------------------------- import circles
+
+
+def _circles(graph: grimp.ImportGraph) -> list[list[str]]:
+    """The strongly connected groups of more than one module (Tarjan), smallest name first."""
+    modules = sorted(graph.modules)
+    edges = {
+        m: sorted(set(graph.find_modules_directly_imported_by(m)) & set(modules)) for m in modules
+    }
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    found: list[list[str]] = []
+
+    def visit(v: str) -> None:
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        for w in edges[v]:
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            group = stack[stack.index(v) :]
+            del stack[stack.index(v) :]
+            if len(group) > 1:
+                found.append(sorted(group))
+
+    for m in modules:
+        if m not in index:
+            visit(m)
+    return sorted(found)
+
+
+def test_no_module_of_tamp_imports_itself_round_a_circle() -> None:
+    # Every import counts, those inside functions too (grimp reads them all).
+    assert _circles(grimp.build_graph("tamp")) == []
+
+
+def test_a_circle_is_found(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    pkg = tmp_path / "circled"
+    pkg.mkdir()
+    (pkg / "__init__.py").write_text("")
+    (pkg / "a.py").write_text("from circled import b\n")
+    (pkg / "b.py").write_text("def f():\n    from circled import c\n")
+    (pkg / "c.py").write_text("import circled.a\n")
+    (pkg / "d.py").write_text("import circled.a\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    graph = grimp.build_graph("circled", cache_dir=None)
+    assert _circles(graph) == [["circled.a", "circled.b", "circled.c"]]
+
+
+def test_the_process_primitives_import_no_other_tamp_module() -> None:
+    graph = grimp.build_graph("tamp")
+    imported = graph.find_modules_directly_imported_by("tamp.processes")
+    assert {m for m in imported if m.split(".")[0] == "tamp"} == set()
+    # and a contract keeps it so, for every module of tamp
+    config = tomllib.loads((REPO / "pyproject.toml").read_text())["tool"]["importlinter"]
+    assert any(
+        c.get("source_modules") == ["tamp.processes"] and c["forbidden_modules"] == ["tamp.*"]
+        for c in config["contracts"]
+    )

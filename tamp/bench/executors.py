@@ -19,7 +19,7 @@ from typing import Any, Generic, TypeVar
 from tqdm import tqdm
 
 from tamp.errors import TampError
-from tamp.planners.isolation import die_with_parent
+from tamp.processes import die_with_parent
 
 T = TypeVar("T")
 R = TypeVar("R")

@@ -44,7 +44,7 @@ class Parser(argparse.ArgumentParser):
 def run_guarded(name: str, command: Command, args: argparse.Namespace) -> int:
     """Run one command: a ``TampError`` is one line on stderr and exit 2, Ctrl-C exit 130,
     SIGTERM exit 143; on every way out, no process the command started survives it."""
-    from tamp.planners.isolation import Terminated, kill_descendants, sigterm_raises
+    from tamp.processes import Terminated, kill_descendants, sigterm_raises
 
     try:
         with sigterm_raises():

@@ -37,9 +37,9 @@ from tamp.encodings.costs import CostMode
 from tamp.encodings.ground import GroundAction, to_domain
 from tamp.encodings.htn import encode_htn
 from tamp.encodings.split import original_name
-from tamp.planners.isolation import guard_group, kill_tree, watch_pipe
 from tamp.planners.registry import PlannerSpec, get_planner
 from tamp.planners.results import PlanResult, Status
+from tamp.processes import guard_group, kill_tree, watch_pipe
 
 # Extra seconds a planner gets beyond its timeout before its process group is killed.
 GRACE_S = 5.0
