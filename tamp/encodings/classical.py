@@ -19,7 +19,7 @@ builds its tasks and methods on. Costs come in the flavours of ``costs.py``.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from types import MappingProxyType
 
 from unified_planning.model import (
@@ -301,168 +301,201 @@ def _initial_state(d: _Declared) -> None:
         d.problem.add_goal(f["inserted"](o[bl.id]))
 
 
-def _actions(d: _Declared, with_metric: bool) -> dict[str, InstantaneousAction]:
-    """The seven primitive actions and, with a metric, their costs."""
-    f, o, t, costs = d.f, d.o, d.types, d.costs
-    picker, catcher, neutral = o["picker"], o["catcher"], o["neutral"]
-    prices: dict[InstantaneousAction, Expression] = {}
-    out: dict[str, InstantaneousAction] = {}
+@dataclass
+class _Actions:
+    """The primitive actions as they are declared, in order, with their prices."""
 
-    def action(name: str, **params: Type) -> InstantaneousAction:
+    d: _Declared
+    out: dict[str, InstantaneousAction] = field(default_factory=dict)
+    prices: dict[InstantaneousAction, Expression] = field(default_factory=dict)
+
+    def action(self, name: str, **params: Type) -> InstantaneousAction:
         a = InstantaneousAction(name, **params)  # type: ignore[arg-type]
-        d.problem.add_action(a)
-        out[name] = a
+        self.d.problem.add_action(a)
+        self.out[name] = a
         return a
 
-    a = action("assume_pose", r=t["robot"], src=t["pose"], dst=t["pose"])
-    r, src, dst = a.parameters
-    a.add_precondition(f["robot_at"](r, src))
-    a.add_precondition(f["move"](r, src, dst))
-    a.add_effect(f["robot_at"](r, src), False)
-    a.add_effect(f["robot_at"](r, dst), True)
-    prices[a] = d.cost(levels.COST_ASSUME_POSE)
+    def price(self, a: InstantaneousAction, table: str, x: Expression) -> None:
+        """The cost of ``a``: the cost table ``table`` at ``x``, when there is a metric."""
+        if self.d.costs:
+            self.prices[a] = self.d.costs[table](x)
 
-    a = action("observe_table", k=t["klevel"], k2=t["klevel"])
+
+def _require(a: InstantaneousAction, *preconditions: Expression) -> None:
+    for pre in preconditions:
+        a.add_precondition(pre)
+
+
+def _effects(a: InstantaneousAction, *effects: tuple[Expression, bool]) -> None:
+    for eff, value in effects:
+        a.add_effect(eff, value)
+
+
+def _actions(d: _Declared, with_metric: bool) -> dict[str, InstantaneousAction]:
+    """The seven primitive actions and, with a metric, their costs."""
+    acts = _Actions(d)
+    _motion_actions(acts)
+    _sensing_actions(acts)
+    _insert_actions(acts)
+    if with_metric:
+        d.problem.add_quality_metric(MinimizeActionCosts(acts.prices))  # type: ignore[arg-type]
+    return acts.out
+
+
+def _motion_actions(acts: _Actions) -> None:
+    """``assume_pose``, ``observe_table`` and ``pick``: the arms and the table belief."""
+    f, o, t = acts.d.f, acts.d.o, acts.d.types
+    picker, catcher, neutral = o["picker"], o["catcher"], o["neutral"]
+    a = acts.action("assume_pose", r=t["robot"], src=t["pose"], dst=t["pose"])
+    r, src, dst = a.parameters
+    _require(a, f["robot_at"](r, src), f["move"](r, src, dst))
+    _effects(a, (f["robot_at"](r, src), False), (f["robot_at"](r, dst), True))
+    acts.prices[a] = acts.d.cost(levels.COST_ASSUME_POSE)
+
+    a = acts.action("observe_table", k=t["klevel"], k2=t["klevel"])
     k, k2 = a.parameters
-    for pre in (
+    _require(
+        a,
         f["robot_at"](picker, neutral),
         f["robot_at"](catcher, neutral),
         f["k_at"](k),
         f["k_next"](k, k2),
-    ):
-        a.add_precondition(pre)
-    a.add_effect(f["k_at"](k), False)
-    a.add_effect(f["k_at"](k2), True)
-    if costs:
-        prices[a] = costs["observe_cost"](k)
+    )
+    _effects(a, (f["k_at"](k), False), (f["k_at"](k2), True))
+    acts.price(a, "observe_cost", k)
 
-    a = action("pick", d=t["blob"], k=t["klevel"])
+    a = acts.action("pick", d=t["blob"], k=t["klevel"])
     b, k = a.parameters
-    for pre in (
+    _require(
+        a,
         f["robot_at"](picker, neutral),
         f["robot_at"](catcher, neutral),
         f["k_at"](k),
         f["pick_ok"](k),
         f["on_table"](b),
         f["hand_empty"](),
-    ):
-        a.add_precondition(pre)
-    for eff, value in (
+    )
+    _effects(
+        a,
         (f["on_table"](b), False),
         (f["holding"](b), True),
         (f["hand_empty"](), False),
         (f["robot_at"](picker, neutral), False),
         (f["robot_at"](picker, o["overtable"]), True),
-    ):
-        a.add_effect(eff, value)
-    if costs:
-        prices[a] = costs["pick_cost"](k)
+    )
+    acts.price(a, "pick_cost", k)
 
-    a = action("show_blob", d=t["blob"], m=t["mlevel"], m2=t["mlevel"])
+
+def _sensing_actions(acts: _Actions) -> None:
+    """``show_blob`` and ``receive_feedback``: the rotation belief and the user's answer."""
+    f, o, t = acts.d.f, acts.d.o, acts.d.types
+    a = acts.action("show_blob", d=t["blob"], m=t["mlevel"], m2=t["mlevel"])
     b, m, m2 = a.parameters
-    for pre in (
-        f["robot_at"](picker, o["show"]),
-        f["robot_at"](catcher, neutral),
+    _require(
+        a,
+        f["robot_at"](o["picker"], o["show"]),
+        f["robot_at"](o["catcher"], o["neutral"]),
         f["holding"](b),
         f["m_at"](m),
         f["m_next"](m, m2),
-    ):
-        a.add_precondition(pre)
-    a.add_effect(f["m_at"](m), False)
-    a.add_effect(f["m_at"](m2), True)
-    if costs:
-        prices[a] = costs["show_cost"](m)
+    )
+    _effects(a, (f["m_at"](m), False), (f["m_at"](m2), True))
+    acts.price(a, "show_cost", m)
 
-    a = action(
+    a = acts.action(
         "receive_feedback",
         d=t["blob"], s=t["shape"], t=t["step"], c=t["context"], c2=t["context"],
     )  # fmt: skip
     b, s, step, c, c2 = a.parameters
-    for pre in (
-        f["robot_at"](picker, o["show"]),
-        f["holding"](b),
-        f["ctx"](c),
-        f["can_ask"](step),
-        f["step_from"](step, c),
-        f["step_to"](step, c2),
-        f["step_blob"](step, b),
-        f["step_shape"](step, s),
-    ):
-        a.add_precondition(pre)
-    for eff, value in (
+    _require(a, f["robot_at"](o["picker"], o["show"]), f["holding"](b), f["ctx"](c))
+    _require(a, f["can_ask"](step), *_step_facts(acts.d, step, c, c2, b, s))
+    _effects(
+        a,
         (f["ctx"](c), False),
         (f["ctx"](c2), True),
         (f["committed"](b, s), True),
         (f["cleared"](b, s), True),
-    ):
-        a.add_effect(eff, value)
-    if costs:
-        prices[a] = costs["ask_cost"](step)
+    )
+    acts.price(a, "ask_cost", step)
 
-    def insert_effects(a: InstantaneousAction, b: Parameter, s: Parameter, m: Parameter) -> None:
-        a.add_effect(f["holding"](b), False)
-        # Forget what only mattered until b was in: states that differ only in whether
-        # the user was asked about an inserted blob are then one state (duplicate
-        # detection in every planner), and nothing later reads these facts.
-        a.add_effect(f["committed"](b, s), False)
-        a.add_effect(f["cleared"](b, s), False)
-        a.add_effect(f["inserted"](b), True)
-        a.add_effect(f["hand_empty"](), True)
-        a.add_effect(f["robot_at"](picker, neutral), False)
-        a.add_effect(f["robot_at"](picker, o["oversphere"]), True)
-        # The rotation belief resets with the hand (the spec resets it at pick; the
-        # hand is empty in between, so the two are the same).
-        a.add_effect(f["m_at"](m), False)
-        a.add_effect(f["m_at"](o["m0"]), True)
 
-    def insert_preconditions(
-        a: InstantaneousAction, b: Parameter, s: Parameter, m: Parameter, pose: Parameter
-    ) -> None:
-        for pre in (
-            f["robot_at"](picker, neutral),
-            f["robot_at"](catcher, pose),
-            f["cavity_of"](pose, s),
-            f["holding"](b),
-            f["m_at"](m),
-            f["rot_ok"](m),
-            f["cleared"](b, s),
-        ):
-            a.add_precondition(pre)
+def _step_facts(
+    d: _Declared, step: Parameter, c: Parameter, c2: Parameter, b: Parameter, s: Parameter
+) -> tuple[Expression, ...]:
+    """The static facts that tie a step to its contexts, its blob and its shape."""
+    f = d.f
+    return (
+        f["step_from"](step, c),
+        f["step_to"](step, c2),
+        f["step_blob"](step, b),
+        f["step_shape"](step, s),
+    )
 
-    a = action(
+
+def _insert_actions(acts: _Actions) -> None:
+    """``insert`` (advancing the context) and ``insert_committed`` (a blob already in M)."""
+    f, t = acts.d.f, acts.d.types
+    a = acts.action(
         "insert",
         d=t["blob"], s=t["shape"], t=t["step"], c=t["context"], c2=t["context"],
         m=t["mlevel"], o=t["pose"],
     )  # fmt: skip
     b, s, step, c, c2, m, pose = a.parameters
-    insert_preconditions(a, b, s, m, pose)
-    for pre in (
-        f["ctx"](c),
-        f["can_insert"](step),
-        f["step_from"](step, c),
-        f["step_to"](step, c2),
-        f["step_blob"](step, b),
-        f["step_shape"](step, s),
-    ):
-        a.add_precondition(pre)
-    insert_effects(a, b, s, m)
-    a.add_effect(f["ctx"](c), False)
-    a.add_effect(f["ctx"](c2), True)
-    if costs:
-        prices[a] = costs["insert_cost"](step)
+    _insert_preconditions(acts.d, a, b, s, m, pose)
+    _require(a, f["ctx"](c), f["can_insert"](step), *_step_facts(acts.d, step, c, c2, b, s))
+    _insert_effects(acts.d, a, b, s, m)
+    _effects(a, (f["ctx"](c), False), (f["ctx"](c2), True))
+    acts.price(a, "insert_cost", step)
 
     # A blob already in M (the user named it, or an earlier plan committed it): its
     # row of P(M) is a unit vector, so eta = 0 and the context does not change.
-    a = action("insert_committed", d=t["blob"], s=t["shape"], m=t["mlevel"], o=t["pose"])
+    a = acts.action("insert_committed", d=t["blob"], s=t["shape"], m=t["mlevel"], o=t["pose"])
     b, s, m, pose = a.parameters
-    insert_preconditions(a, b, s, m, pose)
+    _insert_preconditions(acts.d, a, b, s, m, pose)
     a.add_precondition(f["committed"](b, s))
-    insert_effects(a, b, s, m)
-    prices[a] = d.cost(levels.cost_insert(0.0))
+    _insert_effects(acts.d, a, b, s, m)
+    acts.prices[a] = acts.d.cost(levels.cost_insert(0.0))
 
-    if with_metric:
-        d.problem.add_quality_metric(MinimizeActionCosts(prices))  # type: ignore[arg-type]
-    return out
+
+def _insert_preconditions(
+    d: _Declared,
+    a: InstantaneousAction,
+    b: Parameter,
+    s: Parameter,
+    m: Parameter,
+    pose: Parameter,
+) -> None:
+    f, o = d.f, d.o
+    _require(
+        a,
+        f["robot_at"](o["picker"], o["neutral"]),
+        f["robot_at"](o["catcher"], pose),
+        f["cavity_of"](pose, s),
+        f["holding"](b),
+        f["m_at"](m),
+        f["rot_ok"](m),
+        f["cleared"](b, s),
+    )
+
+
+def _insert_effects(
+    d: _Declared, a: InstantaneousAction, b: Parameter, s: Parameter, m: Parameter
+) -> None:
+    f, o = d.f, d.o
+    a.add_effect(f["holding"](b), False)
+    # Forget what only mattered until b was in: states that differ only in whether
+    # the user was asked about an inserted blob are then one state (duplicate
+    # detection in every planner), and nothing later reads these facts.
+    a.add_effect(f["committed"](b, s), False)
+    a.add_effect(f["cleared"](b, s), False)
+    a.add_effect(f["inserted"](b), True)
+    a.add_effect(f["hand_empty"](), True)
+    a.add_effect(f["robot_at"](o["picker"], o["neutral"]), False)
+    a.add_effect(f["robot_at"](o["picker"], o["oversphere"]), True)
+    # The rotation belief resets with the hand (the spec resets it at pick; the
+    # hand is empty in between, so the two are the same).
+    a.add_effect(f["m_at"](m), False)
+    a.add_effect(f["m_at"](o["m0"]), True)
 
 
 def encode_classical(
