@@ -39,7 +39,8 @@ from unified_planning.model.htn import HierarchicalProblem
 from unified_planning.plans import ActionInstance, HierarchicalPlan, SequentialPlan
 from unified_planning.plans.hierarchical_plan import Decomposition, MethodInstance
 
-from tamp.planners.htn_engine.grounding import GroundingTimeoutError, GroundProblem, ground
+from tamp.planners.htn_engine.grounding import ground
+from tamp.planners.htn_engine.problem import GroundingTimeoutError, GroundProblem
 from tamp.planners.htn_engine.search import BranchAndBound, Solution, Tables, prepare
 
 Status = PlanGenerationResultStatus

@@ -41,7 +41,8 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
-from tamp.planners.htn_engine.grounding import Dnf, GroundProblem
+from tamp.planners.htn_engine.formulas import Dnf
+from tamp.planners.htn_engine.problem import GroundProblem
 
 INF = math.inf
 _CLOCK_EVERY = 1024  # work units (expansions, methods tried / 8) between clock reads
