@@ -1,10 +1,11 @@
-# Two commands do everything on a fresh machine: `make demo` and `make test`.
+# Two commands do everything on a fresh machine: `make demo` and `make test` (`make test-all`
+# adds the slow tier, as CI does).
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo demo-abstract test test-slow lint bench domains models render view clean notebooks notebooks-html
+.PHONY: demo demo-abstract test test-all test-slow static lint bench domains models render view clean notebooks notebooks-html
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -24,14 +25,24 @@ demo-abstract: $(STAMP)
 		--log build/demo-episode.json
 	$(BIN)/tamp render -o build/scene.png
 
-test: $(STAMP)
+# Lint, formatting and type checks, then the fast tier (the tests not marked slow: minutes).
+test: static
+	$(BIN)/python -m pytest
+
+# Every test, the slow tier included (Drake episodes, the hostile-input corpus on every
+# command, signal sweeps): what CI runs (.ci/run), on TEST_JOBS workers (pytest-xdist).
+TEST_JOBS ?= 2
+test-all: static
+	$(BIN)/python -m pytest -m "" -n $(TEST_JOBS)
+
+# The slow tier alone.
+test-slow: $(STAMP)
+	$(BIN)/python -m pytest -m slow -n $(TEST_JOBS)
+
+static: $(STAMP)
 	$(BIN)/ruff check tamp tests bench
 	$(BIN)/ruff format --check tamp tests bench
 	$(BIN)/mypy tamp
-	$(BIN)/python -m pytest
-
-test-slow: $(STAMP)
-	$(BIN)/python -m pytest -m slow
 
 lint: $(STAMP)
 	$(BIN)/ruff check --fix tamp tests bench

@@ -33,12 +33,23 @@ def ten_pieces(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return path
 
 
+def _default_sigint() -> None:
+    # A background job of a non-interactive shell starts with SIGINT ignored and its
+    # children inherit that (rightly: tamp keeps an inherited SIG_IGN), so Ctrl-C would
+    # never reach the child: give it the default a terminal's foreground job has.
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _start(argv: list[str], tmpdir: Path) -> subprocess.Popen[bytes]:
     env = {**os.environ, "TMPDIR": str(tmpdir)}  # its temporary directories land here
-    return subprocess.Popen(
-        [*TAMP, *argv], start_new_session=True, env=env,
+    proc = subprocess.Popen(
+        [*TAMP, *argv], start_new_session=True, env=env, preexec_fn=_default_sigint,
         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
     )  # fmt: skip
+    with open(f"/proc/{proc.pid}/status") as f:
+        ignored = next(int(x.split()[1], 16) for x in f if x.startswith("SigIgn:"))
+    assert not ignored & (1 << (signal.SIGINT - 1)), "the tamp child ignores SIGINT"
+    return proc
 
 
 def _wait_for_tree(

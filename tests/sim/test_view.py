@@ -30,14 +30,29 @@ def free_port() -> int:
         return int(s.getsockname()[1])
 
 
+def _default_sigint() -> None:
+    # A background job of a non-interactive shell starts with SIGINT ignored and its
+    # children inherit that (rightly: tamp keeps an inherited SIG_IGN), so the Ctrl-C below
+    # would never arrive: give the child the default a terminal's foreground job has.
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
+def _ignores_sigint(pid: int) -> bool:
+    with open(f"/proc/{pid}/status") as f:
+        ignored = next(int(x.split()[1], 16) for x in f if x.startswith("SigIgn:"))
+    return bool(ignored & (1 << (signal.SIGINT - 1)))
+
+
 def test_view_serves_meshcat_on_localhost_until_ctrl_c(cache: Path) -> None:
     port = free_port()
     env = {**os.environ, **offline_environment(cache, allow="meshcat")}
     cmd = [sys.executable, "-m", "tamp", "view", "--port", str(port), "--duration", "60"]
     proc = subprocess.Popen(
-        cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
-    )
+        cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+        preexec_fn=_default_sigint,
+    )  # fmt: skip
     try:
+        assert not _ignores_sigint(proc.pid), "the tamp child ignores SIGINT"
         assert proc.stdout is not None
         line = ""
         deadline = time.monotonic() + 60
