@@ -13,17 +13,19 @@ from __future__ import annotations
 
 import argparse
 import math
+import signal
 import sys
 from collections.abc import Callable
 from typing import Any, NoReturn
 
+from tamp.cli.signals import EXIT_INTERRUPTED as EXIT_INTERRUPTED
+from tamp.cli.signals import EXIT_TERMINATED as EXIT_TERMINATED
+from tamp.cli.signals import Received, describe, exit_code
 from tamp.errors import TampError, one_line
 
 EXIT_OK = 0
 EXIT_FAILED = 1
 EXIT_BAD_INPUT = 2
-EXIT_INTERRUPTED = 130
-EXIT_TERMINATED = 143
 
 Command = Callable[[argparse.Namespace], int]
 SubParsers = Any  # argparse._SubParsersAction, private in typeshed
@@ -41,25 +43,34 @@ class Parser(argparse.ArgumentParser):
         raise UsageError(f"{self.prog}: error: {one_line(message)} (see '{self.prog} --help')")
 
 
-def run_guarded(name: str, command: Command, args: argparse.Namespace) -> int:
+def run_guarded(name: str, command: Command, args: argparse.Namespace, received: Received) -> int:
     """Run one command: a ``TampError`` is one line on stderr and exit 2, Ctrl-C exit 130,
-    SIGTERM exit 143; on every way out, no process the command started survives it."""
-    from tamp.processes import Terminated, kill_descendants, sigterm_raises
+    SIGTERM exit 143 (``received`` says a signal came, whatever exception it became on the
+    way out); on every way out, no process the command started survives it."""
+    from tamp.processes import kill_descendants
 
     try:
-        with sigterm_raises():
-            return int(command(args))
-    except TampError as e:
-        print(f"tamp {name}: error: {one_line(str(e))}", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    except Terminated:
-        print(f"tamp {name}: terminated", file=sys.stderr)
-        return EXIT_TERMINATED
-    except KeyboardInterrupt:
-        print(f"tamp {name}: interrupted", file=sys.stderr)
-        return EXIT_INTERRUPTED
+        code = int(command(args))
+    except BaseException as e:
+        if received.signum is None and isinstance(e, KeyboardInterrupt):
+            received.signum = signal.SIGINT  # raised by hand, or before the handler
+        if received.signum is None:
+            if not isinstance(e, TampError):
+                raise
+            print(f"tamp {name}: error: {one_line(str(e))}", file=sys.stderr)
+            return EXIT_BAD_INPUT
+        return signalled(name, received.signum)
     finally:
         kill_descendants()
+    if received.signum == signal.SIGTERM:
+        return signalled(name, received.signum)  # even if some library swallowed it
+    return code  # a Ctrl-C a command takes as its normal stop (tamp view) keeps its code
+
+
+def signalled(name: str, signum: int) -> int:
+    """The one line and the exit code of a command ended by ``signum``."""
+    print(f"{' '.join(('tamp', name)).strip()}: {describe(signum)}", file=sys.stderr)
+    return exit_code(signum)
 
 
 # ----------------------------------------------------------------------------- option types

@@ -8,11 +8,13 @@ exit codes, one error format). Building the parser imports no planner and no Dra
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 from collections.abc import Sequence
 
 from tamp.cli import compare, episodes, planning, robot, scene
-from tamp.cli.common import EXIT_BAD_INPUT, Parser, UsageError, run_guarded
+from tamp.cli.common import EXIT_BAD_INPUT, Parser, UsageError, run_guarded, signalled
+from tamp.cli.signals import raising
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -31,9 +33,13 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    try:
-        args = build_parser().parse_args(argv)
-    except UsageError as e:
-        print(e, file=sys.stderr)
-        return EXIT_BAD_INPUT
-    return run_guarded(args.command, args.run, args)
+    with raising() as received:  # from the first line: Ctrl-C 130, SIGTERM 143
+        try:
+            try:
+                args = build_parser().parse_args(argv)
+            except UsageError as e:
+                print(e, file=sys.stderr)
+                return EXIT_BAD_INPUT
+            return run_guarded(args.command, args.run, args, received)
+        except KeyboardInterrupt:  # Terminated too: while the parser is built
+            return signalled("", received.signum or signal.SIGINT)

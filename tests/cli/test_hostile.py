@@ -71,6 +71,7 @@ def run_cli(argv: list[str], hang_s: int = HANG_S) -> Outcome:
     """``tamp ARGV`` in this process, as ``tamp.cli.main.main`` runs it (with the parser
     built once): its exit code, stderr, and any traceback."""
     from tamp.cli.common import UsageError, run_guarded
+    from tamp.cli.signals import Received
 
     err = io.StringIO()
     try:
@@ -80,7 +81,7 @@ def run_cli(argv: list[str], hang_s: int = HANG_S) -> Outcome:
             contextlib.redirect_stdout(io.StringIO()),
         ):
             args = _parser().parse_args(argv)
-            code = run_guarded(args.command, args.run, args)
+            code = run_guarded(args.command, args.run, args, Received())
     except UsageError as e:  # what main prints for a bad command line
         return Outcome(2, f"{e}\n")
     except SystemExit as e:  # argparse's own exits (--help)
