@@ -41,7 +41,8 @@ from unified_planning.plans.hierarchical_plan import Decomposition, MethodInstan
 
 from tamp.planners.htn_engine.grounding import ground
 from tamp.planners.htn_engine.problem import GroundingTimeoutError, GroundProblem
-from tamp.planners.htn_engine.search import BranchAndBound, Solution, Tables, prepare
+from tamp.planners.htn_engine.search import BranchAndBound, Solution
+from tamp.planners.htn_engine.tables import Tables, prepare
 
 Status = PlanGenerationResultStatus
 
