@@ -5,10 +5,10 @@ from __future__ import annotations
 import argparse
 import sys
 import time
-from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from tamp.cli.ask import terminal_asker
 from tamp.cli.common import EXIT_FAILED, EXIT_OK
 from tamp.errors import TampError
 
@@ -35,17 +35,6 @@ def add_drake_options(p: argparse.ArgumentParser) -> None:
         "--ask", action="store_true",
         help="drake world: a person at the terminal answers receive_feedback",
     )  # fmt: skip
-
-
-def _terminal_ask(blob: str, guess: str, candidates: Sequence[str]) -> str:
-    while True:
-        answer = input(
-            f"Which shape is {blob}? ({', '.join(candidates)}; planner guesses {guess}) "
-        )
-        answer = answer.strip() or guess
-        if answer in candidates:
-            return answer
-        print(f"  not one of {', '.join(candidates)}")
 
 
 def run_drake(args: argparse.Namespace) -> int:
@@ -81,7 +70,8 @@ def run_drake(args: argparse.Namespace) -> int:
         forced_failures=args.forced_failures,
     )
     start = time.perf_counter()
-    with DrakeWorld(config, ask=_terminal_ask if args.ask else None) as world:
+    ask = terminal_asker() if args.ask else None
+    with DrakeWorld(config, ask=ask) as world:
         if world.meshcat is not None and args.meshcat:
             print(f"Meshcat: {world.meshcat.web_url()}")
         with tqdm(total=0, unit="action", file=sys.stderr, disable=args.quiet) as bar:
