@@ -13,10 +13,13 @@ import datetime as dt
 import html
 import io
 import json
-from collections.abc import Mapping, Sequence
+import statistics
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from tamp.bench.analysis import (
     Disagreement,
@@ -282,14 +285,30 @@ def _describe(d: Disagreement) -> str:
 # ----------------------------------------------------------------------------- rendering
 
 
+def markdown_table(header: Sequence[str], rows: Iterable[Sequence[str]]) -> list[str]:
+    """A Markdown table's lines: the header, the rule and one line a row (a ``|`` inside a
+    cell is written ``\\|``)."""
+    lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
+    lines += ["| " + " | ".join(c.replace("|", "\\|") for c in row) + " |" for row in rows]
+    return lines
+
+
+def spread(xs: Sequence[float], scale: float = 1.0, digits: int = 1) -> tuple[str, str, str]:
+    """The median, 90th percentile and maximum of ``xs`` times ``scale``, as table cells
+    (``-`` each when there are none)."""
+    if not xs:
+        return ("-", "-", "-")
+    ys = [x * scale for x in xs]
+    p90 = float(np.percentile(ys, 90))
+    return (f"{statistics.median(ys):.{digits}f}", f"{p90:.{digits}f}", f"{max(ys):.{digits}f}")
+
+
 def to_markdown(rep: Report) -> str:
     lines = [f"# {rep.title}", ""]
     lines += [f"- **{k}**: {v}" for k, v in rep.settings] + [""]
     for t in rep.tables:
         lines += [f"## {t.title}", ""]
-        lines.append("| " + " | ".join(t.header) + " |")
-        lines.append("|" + "|".join("---" for _ in t.header) + "|")
-        lines += ["| " + " | ".join(c.replace("|", "\\|") for c in row) + " |" for row in t.rows]
+        lines += markdown_table(t.header, t.rows)
         lines += ["", t.note, ""] if t.note else [""]
     lines += ["## Cross-checks", ""]
     lines += (

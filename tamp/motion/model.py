@@ -118,9 +118,6 @@ class ArmModel:
     def __init__(self, arm: Arm, geometry: StationGeometry) -> None:
         self.arm = arm
         self.geometry = geometry
-        other = arm.other
-        own_ee = st.PICKER_GRIPPER if arm is Arm.PICKER else st.CATCHER_SPHERE
-        other_ee = st.PICKER_GRIPPER if other is Arm.PICKER else st.CATCHER_SPHERE
         neutral = MotionState(picker=st.NEUTRAL_PICKER, catcher=st.NEUTRAL_CATCHER)
         geometry.set_state(neutral)
 
@@ -128,18 +125,55 @@ class ArmModel:
         plant = builder.plant()
         (instance,) = make_parser(plant).AddModels(MODELS_DIR / "wam7.urdf")
         plant.RenameModelInstance(instance, arm.value)
-        base_key = f"{arm.value}::wam_base"
         plant.WeldFrames(
             plant.world_frame(),
             plant.GetFrameByName("wam_base", instance),
-            geometry.pose(base_key),
+            geometry.pose(f"{arm.value}::wam_base"),
         )
         link7 = plant.GetBodyByName("wam_link7", instance)
-        link7_key = f"{arm.value}::wam_link7"
         ee = plant.AddModelInstance("end_effector")
         obstacles = plant.AddModelInstance("obstacles")
+        self._add_end_effector(plant, ee, link7)
+        self._add_world(plant, obstacles)
+        plant.Finalize()
+        _exclude_wrist(builder, plant, instance, ee)
+        diagram: Any = builder.Build()
+        self.diagram: Any = diagram
+        """The RobotDiagram (plant + scene graph) the checker and constraints query."""
+        self.plant: MultibodyPlant = plant
+        self.instance = instance
+        self.ee_instance = ee
+        self.ee_bodies: list[RigidBody] = [
+            plant.get_body(i)
+            for i in plant.GetBodyIndices(ee)
+            if plant.get_body(i) is not self.held_body
+        ]
+        """The end effector's bodies (palm and fingers, or the sphere), not the held slot."""
+        self.link7 = link7
+        self._add_checker()
+        self._diagram_context = diagram.CreateDefaultContext()
+        self.plant_context = plant.GetMyMutableContextFromRoot(self._diagram_context)
+        """A plant context (of a full diagram context, so geometry queries work) kept in
+        step with the state: for the optimisers' distance constraints."""
+        lower = plant.GetPositionLowerLimits()
+        upper = plant.GetPositionUpperLimits()
+        self.lower: Array = np.asarray(lower, float)
+        self.upper: Array = np.asarray(upper, float)
+        self.velocity: Array = np.asarray(plant.GetVelocityUpperLimits(), float)
+        self.acceleration: Array = np.asarray(plant.GetAccelerationUpperLimits(), float)
+        self.reach = self._joint_reach(instance, ee)
+        self._fk_context = plant.CreateDefaultContext()
+        self._state_key: tuple[object, ...] | None = None
+        self.set_state(neutral)
 
-        # The arm's own end effector, each body on a frame of link 7 (fingers move).
+    def _add_end_effector(
+        self, plant: MultibodyPlant, ee: ModelInstanceIndex, link7: RigidBody
+    ) -> None:
+        """The arm's own end effector, each body on a frame of link 7 (fingers move); the
+        picker's TCP and held-piece slot, the catcher's cavity frames."""
+        arm, geometry = self.arm, self.geometry
+        own_ee = st.PICKER_GRIPPER if arm is Arm.PICKER else st.CATCHER_SPHERE
+        link7_key = f"{arm.value}::wam_link7"
         self._ee_frames: dict[str, FixedOffsetFrame] = {}
         for key in geometry.bodies:
             if key.startswith(own_ee + "::"):
@@ -167,7 +201,10 @@ class ArmModel:
                         FixedOffsetFrame(f.name(), link7.body_frame(), X)
                     )
 
-        # The world: the table, the other arm with its end effector, the slots.
+    def _add_world(self, plant: MultibodyPlant, obstacles: ModelInstanceIndex) -> None:
+        """The world: the table, the other arm with its end effector, the slots."""
+        geometry, other = self.geometry, self.arm.other
+        other_ee = st.PICKER_GRIPPER if other is Arm.PICKER else st.CATCHER_SPHERE
         table_key = f"{st.TABLE}::table"
         self._mount(plant, table_key, obstacles, plant.world_frame(), geometry.pose(table_key))
         self.table_body = plant.GetBodyByName(table_key.replace("::", "__"))
@@ -192,32 +229,10 @@ class ArmModel:
             )
             self.piece_bodies.append(body)
             self._piece_frames.append(frame)
-        plant.Finalize()
-        # The end effector and a held piece are rigid with link 7: like link 7 (the URDF's
-        # wrist group) they never meet the wrist links 5 and 6, which stay 1.75 cm away.
-        # (A SceneGraph filter, so the checker and the optimisers' constraints share it.)
-        wrist = [plant.GetBodyByName(f"wam_link{j}", instance) for j in (5, 6)]
-        ee_bodies = [plant.get_body(i) for i in plant.GetBodyIndices(ee)]
-        builder.scene_graph().collision_filter_manager().Apply(
-            CollisionFilterDeclaration().ExcludeBetween(
-                plant.CollectRegisteredGeometries(wrist),
-                plant.CollectRegisteredGeometries(ee_bodies),
-            )
-        )
-        diagram: Any = builder.Build()
-        self.diagram: Any = diagram
-        """The RobotDiagram (plant + scene graph) the checker and constraints query."""
-        self.plant: MultibodyPlant = plant
-        self.instance = instance
-        self.ee_instance = ee
-        self.ee_bodies: list[RigidBody] = [
-            plant.get_body(i)
-            for i in plant.GetBodyIndices(ee)
-            if plant.get_body(i) is not self.held_body
-        ]
-        """The end effector's bodies (palm and fingers, or the sphere), not the held slot."""
-        self.link7 = link7
 
+    def _add_checker(self) -> None:
+        """The collision checker over the diagram, with the table's own margin."""
+        plant, instance, ee = self.plant, self.instance, self.ee_instance
         make_checker: Any = SceneGraphCollisionChecker  # (the stubs lack its keywords)
         self.checker = make_checker(
             model=self.diagram,
@@ -236,20 +251,6 @@ class ArmModel:
             int(i) for i in plant.GetBodyIndices(instance) + plant.GetBodyIndices(ee)
         ]
         self.padding = self.checker.GetPaddingMatrix().copy()
-        self._diagram_context = diagram.CreateDefaultContext()
-        self.plant_context = plant.GetMyMutableContextFromRoot(self._diagram_context)
-        """A plant context (of a full diagram context, so geometry queries work) kept in
-        step with the state: for the optimisers' distance constraints."""
-        lower = plant.GetPositionLowerLimits()
-        upper = plant.GetPositionUpperLimits()
-        self.lower: Array = np.asarray(lower, float)
-        self.upper: Array = np.asarray(upper, float)
-        self.velocity: Array = np.asarray(plant.GetVelocityUpperLimits(), float)
-        self.acceleration: Array = np.asarray(plant.GetAccelerationUpperLimits(), float)
-        self.reach = self._joint_reach(instance, ee)
-        self._fk_context = plant.CreateDefaultContext()
-        self._state_key: tuple[object, ...] | None = None
-        self.set_state(neutral)
 
     # --- construction helpers ----------------------------------------------------------------
 
@@ -527,3 +528,22 @@ class ArmModel:
 
     def within_limits(self, q: Array, margin: float = 0.0) -> bool:
         return bool(np.all(q >= self.lower + margin) and np.all(q <= self.upper - margin))
+
+
+def _exclude_wrist(
+    builder: RobotDiagramBuilder,
+    plant: MultibodyPlant,
+    instance: ModelInstanceIndex,
+    ee: ModelInstanceIndex,
+) -> None:
+    """The end effector and a held piece are rigid with link 7: like link 7 (the URDF's
+    wrist group) they never meet the wrist links 5 and 6, which stay 1.75 cm away.
+    (A SceneGraph filter, so the checker and the optimisers' constraints share it.)"""
+    wrist = [plant.GetBodyByName(f"wam_link{j}", instance) for j in (5, 6)]
+    ee_bodies = [plant.get_body(i) for i in plant.GetBodyIndices(ee)]
+    builder.scene_graph().collision_filter_manager().Apply(
+        CollisionFilterDeclaration().ExcludeBetween(
+            plant.CollectRegisteredGeometries(wrist),
+            plant.CollectRegisteredGeometries(ee_bodies),
+        )
+    )

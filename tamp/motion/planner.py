@@ -23,13 +23,15 @@ from types import TracebackType
 import numpy as np
 import numpy.typing as npt
 from pydrake.multibody.tree import BodyIndex
+from pydrake.trajectories import Trajectory
 
 from tamp.motion.cache import DEFAULT_CACHE_DIR
+from tamp.motion.collision import PathCheck
 from tamp.motion.goals import GoalResolver, Relax, bound_for
 from tamp.motion.ik import IkSolver
 from tamp.motion.library import PoseLibrary
 from tamp.motion.model import INFLUENCE, PIECE_SLOTS, ArmModel
-from tamp.motion.retime import RetimeError, retime
+from tamp.motion.retime import Retimed, RetimeError, retime
 from tamp.motion.station_geometry import StationGeometry, vec
 from tamp.motion.trajectory import PathSearch, stationary
 from tamp.motion.types import (
@@ -119,25 +121,7 @@ class MotionPlanner:
         budget = self.config.budget_s if budget_s is None else budget_s
         deadline = begin + budget
         model = self.models[arm]
-        if len(state.pieces) > PIECE_SLOTS:
-            raise MotionError(
-                MotionFailure.INVALID,
-                f"{len(state.pieces)} pieces on the table; the planner models {PIECE_SLOTS}",
-            )
-        model.set_state(state)
-        q0 = np.array(state.arm(arm), float)
-        if not model.within_limits(q0, -1e-6):
-            raise MotionError(
-                MotionFailure.INVALID, f"the {arm.value}'s start {joints(q0)} is outside its limits"
-            )
-        q0 = np.clip(q0, model.lower, model.upper)
-        _, start_true = model.clearances(q0)
-        if start_true < -START_TOLERANCE:
-            raise MotionError(
-                MotionFailure.START_IN_COLLISION,
-                f"the {arm.value} starts in collision: "
-                f"{model.describe_closest(q0, true_distance=True)}",
-            )
+        q0, start_true = self._checked_start(state, arm, model)
         t_ik = time.perf_counter()
         resolved = self.goals.resolve(state, arm, target, deadline)
         ik_time = time.perf_counter() - t_ik
@@ -167,20 +151,7 @@ class MotionPlanner:
                 f"{attempts.tries} optimisations ({'; '.join(attempts.notes)}; budget "
                 f"{budget:.2f} s)",
             )
-        try:
-            timed = retime(model, found.path)
-        except RetimeError as e:
-            raise MotionError(MotionFailure.OPTIMISATION_FAILED, str(e)) from None
-        if not timed.toppra:
-            attempts.notes.append("Toppra failed on every grid: conservative timing")
-        checks = MotionChecks(
-            min_clearance=found.check.min_clearance,
-            samples=found.check.samples,
-            max_step=found.check.max_step,
-            max_velocity_ratio=timed.velocity_ratio,
-            max_acceleration_ratio=timed.acceleration_ratio,
-            position_margin=found.check.position_margin,
-        )
+        timed = self._retimed(model, found.path, attempts.notes)
         return Motion(
             arm=arm,
             target=target,
@@ -194,11 +165,46 @@ class MotionPlanner:
             tries=found.tries,
             ik_time=ik_time,
             plan_time=time.perf_counter() - t_plan,
-            checks=checks,
+            checks=_checks(found.check, timed),
             path_duration=found.path_duration,
             grasp=resolved.grasp,
             notes=tuple(attempts.notes),
         )
+
+    def _checked_start(self, state: MotionState, arm: Arm, model: ArmModel) -> tuple[Array, float]:
+        """The arm's start, set on its model and clipped to its limits, with its true
+        clearance; a start outside the limits or in collision is refused."""
+        if len(state.pieces) > PIECE_SLOTS:
+            raise MotionError(
+                MotionFailure.INVALID,
+                f"{len(state.pieces)} pieces on the table; the planner models {PIECE_SLOTS}",
+            )
+        model.set_state(state)
+        q0 = np.array(state.arm(arm), float)
+        if not model.within_limits(q0, -1e-6):
+            raise MotionError(
+                MotionFailure.INVALID, f"the {arm.value}'s start {joints(q0)} is outside its limits"
+            )
+        q0 = np.clip(q0, model.lower, model.upper)
+        _, start_true = model.clearances(q0)
+        if start_true < -START_TOLERANCE:
+            raise MotionError(
+                MotionFailure.START_IN_COLLISION,
+                f"the {arm.value} starts in collision: "
+                f"{model.describe_closest(q0, true_distance=True)}",
+            )
+        return q0, start_true
+
+    @staticmethod
+    def _retimed(model: ArmModel, path: Trajectory, notes: list[str]) -> Retimed:
+        """The path timed by Toppra (a note when only the conservative timing worked)."""
+        try:
+            timed = retime(model, path)
+        except RetimeError as e:
+            raise MotionError(MotionFailure.OPTIMISATION_FAILED, str(e)) from None
+        if not timed.toppra:
+            notes.append("Toppra failed on every grid: conservative timing")
+        return timed
 
     def _stationary(
         self,
@@ -251,3 +257,15 @@ class MotionPlanner:
         label = motion.grasp.label
         pieces = tuple(p for p in state.pieces if p.label != label)
         return replace(state.with_arm(motion.arm, motion.goal), pieces=pieces, held=motion.grasp)
+
+
+def _checks(check: PathCheck, timed: Retimed) -> MotionChecks:
+    """What the fine check and the retiming found, as the motion reports it."""
+    return MotionChecks(
+        min_clearance=check.min_clearance,
+        samples=check.samples,
+        max_step=check.max_step,
+        max_velocity_ratio=timed.velocity_ratio,
+        max_acceleration_ratio=timed.acceleration_ratio,
+        position_margin=check.position_margin,
+    )

@@ -4,24 +4,14 @@ structure and headline figures match the rows below it."""
 
 from __future__ import annotations
 
-import importlib.util
 import re
-import sys
 from pathlib import Path
-from types import ModuleType
 
 import pytest
 
+from tamp.motion import benchmark as bench
+
 RERUN = 1
-
-
-def load_bench(repo: Path) -> ModuleType:
-    spec = importlib.util.spec_from_file_location("bench_motion", repo / "bench" / "motion.py")
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module  # (dataclasses look their module up there)
-    spec.loader.exec_module(module)
-    return module
 
 
 def committed_rows(text: str) -> dict[int, list[str]]:
@@ -49,7 +39,6 @@ def test_the_committed_summary_is_consistent(repo: Path) -> None:
 def test_rerunning_the_first_cycles_gives_the_committed_rows(
     drake_offline: Path, repo: Path
 ) -> None:
-    bench = load_bench(repo)
     rows = committed_rows((repo / "bench" / "results" / "motion.md").read_text())
     # A fresh planner, as the benchmark starts with: its random restarts start over.
     from tamp.motion.planner import MotionPlanner
