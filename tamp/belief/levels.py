@@ -19,19 +19,34 @@ COST_ASSUME_POSE = 1.0
 _LEVEL_CAP = 10**6
 
 
+def position_variance(k: int, params: Params) -> float:
+    """Per-axis variance of the fused position after k table observations: the floor's
+    variance plus the random part's, sigma_floor^2 + 1/(1/sigma0^2 + k/sigma_obs^2)
+    (docs/domain-rules.md; with no floor, 4.4 and 4.6 exactly)."""
+    return posterior_variance(k, params.sigma_obs, params.sigma0) + params.sigma_floor**2
+
+
+def rotation_std(m: int, params: Params) -> float:
+    """Std (deg) of the fused rotation after m >= 1 shows: sqrt(nu_floor^2 + nu_obs^2/m),
+    the thesis's nu_obs/sqrt(m) when there is no floor."""
+    if params.nu_floor_deg == 0.0:
+        return params.nu_obs_deg / math.sqrt(m)
+    return math.sqrt(params.nu_floor_deg**2 + params.nu_obs_deg**2 / m)
+
+
 def eps_xyz(k: int, params: Params) -> float:
     """Position eps after k table observations: 1 - g(delta/(sqrt2 sigma_k)), 4.10."""
-    sigma_k = math.sqrt(posterior_variance(k, params.sigma_obs, params.sigma0))
-    return eps_3d(sigma_k, params.delta)
+    return eps_3d(math.sqrt(position_variance(k, params)), params.delta)
 
 
 def eps_rot(m: int, params: Params) -> float:
-    """Rotation eps after m show observations, nu_m = nu_obs/sqrt(m), 4.4 and 4.7."""
+    """Rotation eps after m show observations, nu_m = nu_obs/sqrt(m), 4.4 and 4.7 (with a
+    floor, nu_m = sqrt(nu_floor^2 + nu_obs^2/m))."""
     if m < 0:
         raise ValueError(f"m must be >= 0, got {m}")
     if m == 0:
         return 1.0
-    return eps_1d(params.nu_obs_deg / math.sqrt(m), params.alpha_deg)
+    return eps_1d(rotation_std(m, params), params.alpha_deg)
 
 
 def _least_level(eps: Callable[[int, Params], float], params: Params, what: str) -> int:

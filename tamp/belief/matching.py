@@ -2,18 +2,25 @@
 
 Thesis equation 5.2 (sharpening), Algorithm 1 (matrix scaling, 4.13-4.17), Algorithm 4
 (update after a match, with the thesis's column typo fixed) and 4.19-4.21 (entropies);
-P(M) as docs/domain.md section 3 defines it.
+P(M) as docs/domain.md section 3 defines it. Beside it, with a calibrated noise model
+(``params.match_sigma``), the exact posterior over the assignments within a colour from the
+similarity likelihoods (docs/domain-rules.md).
 """
 
 from __future__ import annotations
 
+import itertools
 import math
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import maximum_bipartite_matching
+
+from tamp.domain.instance import Instance
+from tamp.domain.params import Params
+from tamp.domain.similarity import similarity_table
 
 FloatArray = NDArray[np.float64]
 
@@ -187,3 +194,122 @@ def is_most_likely(P: ArrayLike, i: int, j: int, tol: float = 1e-9) -> bool:
     A = np.asarray(P, dtype=float)
     value = float(A[i, j])
     return value > 0.0 and value >= float(np.max(A[i])) - tol
+
+
+# ----------------------------------------------------------------------------- exact posterior
+
+_MAX_EXACT_BLOCK = 8
+"""The largest block whose assignments are enumerated (8! = 40320; a colour has at most 3)."""
+
+
+def likelihood_weights(S: ArrayLike, shapes: Sequence[str], params: Params) -> FloatArray:
+    """W[i, j] = p(row i of S | blob i is shape j), each row scaled to a maximum of 1.
+
+    The row's similarities to the templates c it was compared with (its non-zero
+    entries) are independent normals of mean match_true - match_slope * (1 - sim(j, c)),
+    sim the outline similarity, and std match_sigma. A zero S[i, j] (never compared, or
+    ruled out by a failed insertion) gives W[i, j] = 0.
+    """
+    A = np.array(S, dtype=float)
+    sigma = params.match_sigma
+    if sigma is None:
+        raise ValueError("likelihood_weights needs params.match_sigma")
+    table = similarity_table()
+    W = np.zeros_like(A)
+    for i in range(A.shape[0]):
+        seen = [c for c in range(A.shape[1]) if A[i, c] > 0.0]
+        loglik = np.full(A.shape[1], -np.inf)
+        for j in seen:
+            mu = [
+                params.match_true - params.match_slope * (1.0 - table[(shapes[j], shapes[c])])
+                for c in seen
+            ]
+            z = (A[i, seen] - np.asarray(mu)) / sigma
+            loglik[j] = -0.5 * float(np.dot(z, z))
+        if seen:
+            W[i] = np.exp(loglik - np.max(loglik[seen]))
+    return W
+
+
+def exact_posterior(W: ArrayLike, committed: Iterable[tuple[int, int]] = ()) -> FloatArray:
+    """P(M) as the exact posterior over perfect matchings: P(sigma) proportional to
+    prod_i W[i, sigma(i)], uniform prior, given the committed pairs; each connected block of
+    the support is enumerated apart (a colour block has at most three blobs)."""
+    A = _square_nonnegative(W, "W")
+    n = A.shape[0]
+    pairs = _check_pairs(committed, n)
+    P = np.zeros_like(A)
+    for i, j in pairs:
+        P[i, j] = 1.0
+    rows = [i for i in range(n) if i not in {i for i, _ in pairs}]
+    cols = [j for j in range(n) if j not in {j for _, j in pairs}]
+    if not rows:
+        return P
+    block = A[np.ix_(rows, cols)]
+    for r_idx, c_idx in _components(block > 0.0):
+        sub = block[np.ix_(r_idx, c_idx)]
+        if len(r_idx) != len(c_idx) or len(r_idx) > _MAX_EXACT_BLOCK:
+            raise ValueError(f"cannot enumerate a block of {len(r_idx)} x {len(c_idx)}")
+        marg = np.zeros_like(sub)
+        for perm in itertools.permutations(range(len(c_idx))):
+            weight = float(np.prod([sub[a, perm[a]] for a in range(len(r_idx))]))
+            for a in range(len(r_idx)):
+                marg[a, perm[a]] += weight
+        total = marg.sum(axis=1, keepdims=True)
+        if np.any(total == 0.0):
+            raise ValueError("no perfect matching has a non-zero likelihood")
+        for a, r in enumerate(r_idx):
+            for b, c in enumerate(c_idx):
+                P[rows[r], cols[c]] = marg[a, b] / total[a, 0]
+    return P
+
+
+def _components(support: np.ndarray) -> list[tuple[list[int], list[int]]]:
+    """The connected components (rows, columns) of a bipartite support matrix."""
+    n_r = support.shape[0]
+    seen_r: set[int] = set()
+    out = []
+    for start in range(n_r):
+        if start in seen_r:
+            continue
+        rows, cols, todo = {start}, set(), [("r", start)]
+        while todo:
+            kind, k = todo.pop()
+            if kind == "r":
+                for c in np.nonzero(support[k])[0]:
+                    if int(c) not in cols:
+                        cols.add(int(c))
+                        todo.append(("c", int(c)))
+            else:
+                for r in np.nonzero(support[:, k])[0]:
+                    if int(r) not in rows:
+                        rows.add(int(r))
+                        todo.append(("r", int(r)))
+        seen_r |= rows
+        out.append((sorted(rows), sorted(cols)))
+    return out
+
+
+def match_weights(S: ArrayLike, shapes: Sequence[str], params: Params) -> FloatArray:
+    """The matrix P(M) is computed from: S sharpened by p (the thesis, Sinkhorn), or the
+    likelihood weights of the exact posterior when params.match_sigma is set."""
+    if params.match_sigma is None:
+        return sharpen(S, params.p)
+    return likelihood_weights(S, shapes, params)
+
+
+def probabilities_from_weights(
+    W: ArrayLike, committed: Iterable[tuple[int, int]], params: Params
+) -> FloatArray:
+    """P(M) from ``match_weights``: Sinkhorn scaling, or the exact posterior."""
+    if params.match_sigma is None:
+        return match_probabilities(W, committed)
+    return exact_posterior(W, committed)
+
+
+def instance_probabilities(inst: Instance, committed: Iterable[tuple[int, int]]) -> FloatArray:
+    """P(M) of an instance by its parameters' match model."""
+    ids = [s.id for s in inst.shapes]
+    return probabilities_from_weights(
+        match_weights(inst.S, ids, inst.params), committed, inst.params
+    )

@@ -43,6 +43,7 @@ from tamp.domain.actions import (
 )
 from tamp.domain.instance import Init, Instance, Pair, Truth
 from tamp.domain.observations import Outcome, Point, TableObservation
+from tamp.domain.params import Params
 from tamp.domain.scene import TABLE_REGION, TABLE_TOP_Z
 from tamp.domain.shapes import get_shape
 from tamp.errors import TampError
@@ -57,11 +58,15 @@ PRIOR_MEAN = (
 
 @lru_cache(maxsize=256)
 def _match(
-    S: tuple[tuple[float, ...], ...], committed: tuple[tuple[int, int], ...], p: float
+    S: tuple[tuple[float, ...], ...],
+    committed: tuple[tuple[int, int], ...],
+    params: Params,
+    shapes: tuple[str, ...],
 ) -> np.ndarray:
     """P(M), memoised: Sinkhorn can take its full 10^5 rounds (a zero that no perfect
     matching avoids, as after a failed insertion), and most actions leave S and M alone."""
-    P = bq.match_probabilities(bq.sharpen(np.array(S, dtype=float), p), committed)
+    W = bq.match_weights(np.array(S, dtype=float), shapes, params)
+    P = bq.probabilities_from_weights(W, committed, params)
     P.setflags(write=False)
     return P
 
@@ -218,7 +223,8 @@ class BeliefState:
         """P(M) over the planning instance's blobs and shapes."""
         inst = self.planning_instance
         pairs = tuple((inst.blob_index(b), inst.shape_index(s)) for b, s in self.committed)
-        return _match(inst.similarity, pairs, inst.params.p)
+        shapes = tuple(s.id for s in inst.shapes)
+        return _match(inst.similarity, pairs, inst.params, shapes)
 
     def probability(self, blob: str, shape: str) -> float:
         inst = self.planning_instance

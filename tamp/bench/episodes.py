@@ -90,6 +90,7 @@ class EpisodeSpec:
     def run_id(self) -> str:
         """Names the episode in a run log: readable, and unique to every field of the spec."""
         fields = asdict(self)
+        fields["params"] = self.params.to_dict()  # calibration fields only where set
         if self.world == "abstract":
             del fields["world"]  # so the logs written before the field existed still resume
         digest = hashlib.sha256(json.dumps(fields, sort_keys=True).encode()).hexdigest()

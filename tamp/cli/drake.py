@@ -41,6 +41,8 @@ def run_drake(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     from tamp.bench.episodes import default_encoding
+    from tamp.cli.calibrate import model_params
+    from tamp.domain.params import Params
     from tamp.executive.loop import ExecutiveConfig, run_episode
     from tamp.executive.timeline import format_summary, format_timeline
     from tamp.planners.results import PlanResult
@@ -61,6 +63,7 @@ def run_drake(args: argparse.Namespace) -> int:
         wrong_answer_rate=args.wrong_answer_rate,
         meshcat=args.meshcat,
         record=record,
+        params=model_params(args.noise_model, Params()),
     )
     executive = ExecutiveConfig(
         planner=planner,

@@ -8,6 +8,7 @@ import shlex
 import sys
 from pathlib import Path
 
+from tamp.cli.calibrate import add_noise_model_option, model_params, noise_model, with_model
 from tamp.cli.common import (
     EXIT_FAILED,
     EXIT_OK,
@@ -37,6 +38,7 @@ def _add_common(p: argparse.ArgumentParser, many: bool) -> None:
     """Options shared by run and evaluate; ``many``: rates take comma-separated lists."""
     add_colours(p)
     add_noise(p, "std of the perception noise on similarities, at generation and at every show")
+    add_noise_model_option(p)
     kind = probabilities if many else probability
     plural = " (comma-separated list: one setting each)" if many else ""
     p.add_argument(
@@ -150,9 +152,12 @@ def run_run(args: argparse.Namespace) -> int:
     if args.log is not None:
         check_writable(args.log)  # before the episode, not after it
     if args.instance is not None:
-        inst = load(args.instance)
+        inst = with_model(load(args.instance), args.noise_model)
     else:
-        inst = generate(args.pieces, args.seed, args.colours, args.noise)
+        model = noise_model(args.noise_model)
+        inst = generate(
+            args.pieces, args.seed, args.colours, args.noise, noise_model=model or "synthetic"
+        )
     if args.feedback_guess:
         inst = inst.replace(params=replace(inst.params, feedback_guess=args.feedback_guess))
     faults = FaultConfig(
@@ -247,6 +252,7 @@ def add_evaluate_parser(subparsers: SubParsers) -> argparse.ArgumentParser:
 def run_evaluate(args: argparse.Namespace) -> int:
     from tamp.bench.episode_report import stats_table, summarise, write_report
     from tamp.bench.episodes import EPISODES_FILE, EpisodeSpec, default_encoding, run_episodes
+    from tamp.domain.params import Params
     from tamp.planners.registry import get_planner
     from tamp.worlds.abstract import FaultConfig
 
@@ -270,6 +276,7 @@ def run_evaluate(args: argparse.Namespace) -> int:
             args.wrong_answer_rate, args.grasp_failure_rate, args.poor_grasp_rate
         )
     ]
+    params = model_params(args.noise_model, Params())
     specs = [
         EpisodeSpec(
             pieces=args.pieces,
@@ -284,6 +291,7 @@ def run_evaluate(args: argparse.Namespace) -> int:
             max_replans=args.max_replans,
             forced_failures=args.forced_failures,
             world=args.world,
+            params=params,
         )
         for (name, encoding), f, guess in itertools.product(planners, faults, args.feedback_guess)
         for seed in range(args.seed, args.seed + args.episodes)

@@ -6,6 +6,7 @@ import argparse
 import json
 from pathlib import Path
 
+from tamp.cli.calibrate import add_noise_model_option, noise_model, with_model
 from tamp.cli.common import (
     EXIT_FAILED,
     EXIT_OK,
@@ -35,12 +36,7 @@ def add_parsers(sub: SubParsers) -> None:
     g.add_argument("--seed", type=seed, default=0, help="random seed (default 0)")
     add_colours(g)
     add_noise(g, "std of the perception noise added to each similarity (synthetic model only)")
-    g.add_argument(
-        "--noise-model", choices=("synthetic", "measured"), default="synthetic",
-        help="similarity model: synthetic (default; exact outlines plus --noise) or measured "
-        "(what the perception pipeline measured on rendered scenes, tamp/data/"
-        "similarity_model.json)",
-    )  # fmt: skip
+    add_noise_model_option(g, names=True)
     g.add_argument("-o", "--output", type=Path, required=True, help="where to write the JSON")
     g.set_defaults(run=run_generate)
 
@@ -52,6 +48,7 @@ def add_parsers(sub: SubParsers) -> None:
         "probabilities P(M) and normalised entropy eta.",
     )
     b.add_argument("instance", type=Path, help="instance JSON file")
+    add_noise_model_option(b)
     b.set_defaults(run=run_belief)
 
     p = sub.add_parser(
@@ -62,6 +59,7 @@ def add_parsers(sub: SubParsers) -> None:
         "validated cost. Exit code 0: a validated plan; 1: none; 2: bad input.",
     )
     p.add_argument("instance", type=Path, help="instance JSON file")
+    add_noise_model_option(p)
     add_planner(p, default=None)
     p.add_argument(
         "--encoding", choices=ENCODINGS, default="classical",
@@ -107,8 +105,11 @@ def run_generate(args: argparse.Namespace) -> int:
     from tamp.domain.generate import generate
     from tamp.domain.instance import dump
 
+    model = noise_model(args.noise_model)  # a bad file is refused before anything is written
     check_writable(args.output)
-    inst = generate(args.pieces, args.seed, args.colours, args.noise, noise_model=args.noise_model)
+    inst = generate(
+        args.pieces, args.seed, args.colours, args.noise, noise_model=model or args.noise_model
+    )
     dump(inst, args.output)
     print(f"wrote {args.output} ({inst.n} pieces, seed {args.seed})")
     return EXIT_OK
@@ -117,21 +118,20 @@ def run_generate(args: argparse.Namespace) -> int:
 def run_belief(args: argparse.Namespace) -> int:
     from tamp.belief import (
         decision_threshold,
+        instance_probabilities,
         k_min,
         m_min,
-        match_probabilities,
         normalised_entropy,
-        sharpen,
     )
     from tamp.domain.instance import load
     from tamp.encodings.classical import level_bounds
 
-    inst = load(args.instance)
+    inst = with_model(load(args.instance), args.noise_model)
     p = inst.params
     lv = level_bounds(inst)
     how = "derived" if p.extra_levels is None else f"capped by extra_levels = {p.extra_levels}"
     committed = [(inst.blob_index(b), inst.shape_index(s)) for b, s in inst.init.committed]
-    P = match_probabilities(sharpen(inst.S, p.p), committed)
+    P = instance_probabilities(inst, committed)
     threshold = decision_threshold(p)
     print(f"instance {inst.name}: {inst.n} blobs")
     print(
@@ -156,7 +156,7 @@ def run_plan(args: argparse.Namespace) -> int:
     from tamp.domain.instance import load
     from tamp.planners.runner import solve
 
-    inst = load(args.instance)
+    inst = with_model(load(args.instance), args.noise_model)
     what = f"{args.planner} on {args.encoding}, {inst.n} pieces, limit {args.timeout:g} s"
     with live_status(what):
         r = solve(inst, args.planner, args.encoding, args.timeout, args.memory)

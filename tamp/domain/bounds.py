@@ -68,18 +68,37 @@ def _reach(eps: Callable[[float], float], target: float) -> float:
 def levels_needed(p: Params) -> tuple[float, float]:
     """(k_min, m_min) as real numbers (the belief code's integers are their ceilings)."""
     # Positions: x^2 = delta^2 / (2 sigma_k^2), 1/sigma_k^2 = 1/sigma0^2 + k/sigma_obs^2.
+    # With a floor f, sigma_k^2 = f^2 + 1/(1/sigma0^2 + k/sigma_obs^2) (docs/domain-rules.md).
     x = _reach(_q32, p.eps_max)
     prior = 0.0 if p.sigma0 is None else 1.0 / p.sigma0**2
-    k = max(0.0, (2.0 * x * x / p.delta**2 - prior) * p.sigma_obs**2)
-    # Rotations: x = alpha / (sqrt2 nu_m), nu_m = nu_obs / sqrt(m), and m >= 1.
+    if p.sigma_floor == 0.0:
+        k = max(0.0, (2.0 * x * x / p.delta**2 - prior) * p.sigma_obs**2)
+    else:
+        room = p.delta**2 / (2.0 * x * x) - p.sigma_floor**2
+        k = math.inf if room <= 0.0 else max(0.0, (1.0 / room - prior) * p.sigma_obs**2)
+    # Rotations: x = alpha / (sqrt2 nu_m), nu_m^2 = nu_floor^2 + nu_obs^2 / m, and m >= 1.
     y = _reach(math.erfc, p.eps_max)
-    m = max(1.0, 2.0 * y * y * p.nu_obs_deg**2 / p.alpha_deg**2)
+    room_deg = p.alpha_deg**2 / (2.0 * y * y) - p.nu_floor_deg**2
+    if p.nu_floor_deg == 0.0:
+        m = max(1.0, 2.0 * y * y * p.nu_obs_deg**2 / p.alpha_deg**2)
+    else:
+        m = math.inf if room_deg <= 0.0 else max(1.0, p.nu_obs_deg**2 / room_deg)
     return k, m
 
 
 def levels_error(p: Params) -> tuple[str, str] | None:
     """(field, why) when the tolerances need more than ``MAX_LEVEL`` observations."""
     k, m = levels_needed(p)
+    if math.isinf(k):
+        return "sigma_floor", (
+            f"a floor of {p.sigma_floor:g} m alone leaves eps_xyz above eps_max = "
+            f"{p.eps_max:g} at delta = {p.delta:g}, however many table observations"
+        )
+    if math.isinf(m):
+        return "nu_floor_deg", (
+            f"a floor of {p.nu_floor_deg:g} deg alone leaves eps_rot above eps_max = "
+            f"{p.eps_max:g} at alpha_deg = {p.alpha_deg:g}, however many show observations"
+        )
     if k > MAX_LEVEL - 1:
         return "sigma_obs", (
             f"with delta = {p.delta:g} and eps_max = {p.eps_max:g}, sigma_obs = "

@@ -24,9 +24,11 @@ from typing import Literal
 import numpy as np
 
 from tamp.domain.instance import COLOURS, Blob, BlobTruth, Instance, ShapeRef, Truth
+from tamp.domain.noise_model import NoiseModel as CalibratedModel
+from tamp.domain.noise_model import apply
 from tamp.domain.params import DEFAULT_NOISE, Params
 from tamp.domain.scene import MIN_SEPARATION, TABLE_REGION, TABLE_TOP_Z
-from tamp.domain.shapes import SHAPES, Shape, shapes_of_colour
+from tamp.domain.shapes import SHAPES, Shape, get_shape, shapes_of_colour
 from tamp.domain.similarity import noisy_similarity_row
 from tamp.errors import TampError
 
@@ -84,10 +86,15 @@ def generate(
     noise: float = DEFAULT_NOISE,
     params: Params | None = None,
     name: str | None = None,
-    noise_model: NoiseModel = "synthetic",
+    noise_model: NoiseModel | CalibratedModel = "synthetic",
 ) -> Instance:
     """A random instance with ``pieces`` pieces drawn from the shapes of ``colours``;
-    ``noise_model`` picks the similarity model (``noise`` applies to the synthetic one)."""
+    ``noise_model`` picks the similarity model (``noise`` applies to the synthetic one).
+    A calibrated model (``tamp.domain.noise_model``) gives the similarity rows of its table
+    view and the instance's parameters (``noise_model.apply``)."""
+    if isinstance(noise_model, CalibratedModel):
+        inst = generate(pieces, seed, colours, noise, params, name, "synthetic")
+        return _calibrated(inst, seed, noise_model, name)
     pool = _pool(colours)
     if not 1 <= pieces <= len(pool):
         raise TampError(
@@ -144,6 +151,27 @@ def generate(
         similarity=tuple(tuple(round(float(v), _DECIMALS) for v in row) for row in S),
         params=params or Params(),
         truth=truth,
+    )
+
+
+def _calibrated(inst: Instance, seed: int, model: CalibratedModel, name: str | None) -> Instance:
+    """``inst`` (its layout and truth) with the rows and parameters of a calibrated model.
+
+    The rows are drawn afresh from the seed's own stream, one draw per candidate in the
+    synthetic model's order, so the layout of a seed is the same under every model."""
+    assert inst.truth is not None
+    rng = np.random.default_rng([seed, 1])
+    measured = model.similarity("table")
+    truth = {t.blob: t.shape for t in inst.truth.blobs}
+    S = np.zeros((inst.n, inst.n))
+    for i, b in enumerate(inst.blobs):
+        cols = [j for j, s in enumerate(inst.shapes) if s.colour == b.colour]
+        candidates = [get_shape(inst.shapes[j].id) for j in cols]
+        S[i, cols] = measured.row(get_shape(truth[b.id]), candidates, rng)
+    return inst.replace(
+        name=name or f"{inst.name}-calibrated",
+        similarity=tuple(tuple(round(float(v), _DECIMALS) for v in row) for row in S),
+        params=apply(model, inst.params, [s.id for s in inst.shapes]),
     )
 
 

@@ -140,7 +140,7 @@ class Instance:
             "blobs": [asdict(b) for b in self.blobs],
             "shapes": [asdict(s) for s in self.shapes],
             "similarity": [list(row) for row in self.similarity],
-            "params": asdict(self.params),
+            "params": self.params.to_dict(),
             "init": {
                 **{k: v for k, v in asdict(self.init).items() if v != () or k in _ALWAYS},
                 "picker": str(self.init.picker),
@@ -289,7 +289,7 @@ def _params(x: Any) -> Params:
             kwargs[key] = _str(value, where)
         elif key == "extra_levels":
             kwargs[key] = None if value is None else _int(value, where)
-        elif key == "sigma0" and value is None:
+        elif key in ("sigma0", "match_sigma") and value is None:
             kwargs[key] = None
         else:
             kwargs[key] = _number(value, where)
@@ -426,6 +426,11 @@ def _validate_params(p: Params) -> None:
         ("sigma_obs", p.sigma_obs > 0, "must be positive"),
         ("nu_obs_deg", p.nu_obs_deg > 0, "must be positive"),
         ("sigma0", p.sigma0 is None or p.sigma0 > 0, "must be positive or null"),
+        ("sigma_floor", 0 <= p.sigma_floor <= 1, "must lie in [0, 1]"),
+        ("nu_floor_deg", 0 <= p.nu_floor_deg <= 180, "must lie in [0, 180]"),
+        ("match_sigma", p.match_sigma is None or 0 < p.match_sigma <= 1, "must be null or <= 1"),
+        ("match_true", 0 < p.match_true <= 1, "must lie in (0, 1]"),
+        ("match_slope", 0 <= p.match_slope <= 10, "must lie in [0, 10]"),
         ("b_min", 0 <= p.b_min <= 1, "must lie in [0, 1]"),
         ("zeta", 0 <= p.zeta <= 1, "must lie in [0, 1]"),
         ("rho", p.rho >= 0, "must be non-negative"),

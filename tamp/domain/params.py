@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Literal
+from dataclasses import asdict, dataclass, fields
+from typing import Any, Literal
 
 FeedbackGuess = Literal["ml", "any"]
 
@@ -25,6 +25,13 @@ class Params:
     optimal plan can need (levels.k_max and m_max derive them per instance); a number
     caps the levels at k_min + extra_levels and m_min + extra_levels instead;
     feedback_guess: which answer the determinised receive_feedback assumes.
+
+    Calibrated noise (docs/noise-model.md; all off by default, which is the thesis):
+    sigma_floor (m) and nu_floor_deg: the systematic floor of a table look's and of a
+    close-up look's error, which more looks do not average away (docs/domain-rules.md);
+    match_sigma: None for the thesis's Sinkhorn-scaled P(M), else the std of a similarity
+    about its mean, and P(M) is the exact posterior over assignments within a colour, with
+    mean match_true - match_slope * (1 - outline similarity) for each template.
     """
 
     delta: float = 0.005
@@ -39,3 +46,20 @@ class Params:
     p: float = 4.0
     extra_levels: int | None = None
     feedback_guess: FeedbackGuess = "ml"
+    sigma_floor: float = 0.0
+    nu_floor_deg: float = 0.0
+    match_sigma: float | None = None
+    match_true: float = 1.0
+    match_slope: float = 1.0
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON of the parameters: the calibration fields only where they differ from
+        the defaults, so an uncalibrated instance writes the bytes it always did."""
+        out = asdict(self)
+        for f in fields(self):
+            if f.name in CALIBRATION_FIELDS and out[f.name] == f.default:
+                del out[f.name]
+        return out
+
+
+CALIBRATION_FIELDS = ("sigma_floor", "nu_floor_deg", "match_sigma", "match_true", "match_slope")

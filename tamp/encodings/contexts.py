@@ -16,7 +16,12 @@ from itertools import permutations
 
 import numpy as np
 
-from tamp.belief import is_most_likely, match_probabilities, normalised_entropy, sharpen
+from tamp.belief import (
+    is_most_likely,
+    match_weights,
+    normalised_entropy,
+    probabilities_from_weights,
+)
 from tamp.domain.instance import Instance, Pair
 
 # Entries of P below this are Sinkhorn's numerical ghosts of zero: never commit them.
@@ -61,7 +66,7 @@ class BeliefGraph:
 
 def belief_graph(inst: Instance) -> BeliefGraph:
     """Enumerate the reachable contexts and steps of every colour block."""
-    B = sharpen(inst.S, inst.params.p)
+    B = match_weights(inst.S, [s.id for s in inst.shapes], inst.params)
     committed = set(inst.init.committed)
     contexts: list[Context] = []
     steps: list[Step] = []
@@ -79,7 +84,7 @@ def belief_graph(inst: Instance) -> BeliefGraph:
         while queue:
             ctx = queue.popleft()
             local = [(blob_ids.index(b), shape_ids.index(s)) for b, s in ctx]
-            P = match_probabilities(local_B, local)
+            P = probabilities_from_weights(local_B, local, inst.params)
             done_blobs = {b for b, _ in ctx}
             for a, blob in enumerate(blob_ids):
                 if blob in done_blobs:

@@ -1,4 +1,5 @@
-"""Fit the instance generator's perception model to what the pipeline measures.
+"""Fit the instance generator's perception model to what the pipeline measures, and
+measure the rendered world for ``tamp calibrate`` (``measure_rendered``).
 
 Run by ``bench/calibrate_perception.py [--layouts 60] [--shows 150]``. ``calibrate``
 observes seeded table layouts and SHOW poses (seeds apart from the benchmark's) through the
@@ -14,18 +15,32 @@ file is plain JSON: the generator reads it without importing perception or OpenC
 from __future__ import annotations
 
 import json
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from tamp.domain.noise_fit import Samples
+from tamp.domain.noise_model import Tolerance
 from tamp.domain.shapes import SHAPE_IDS
 from tamp.io import write_atomic
-from tamp.perception.camera import KinectNoise
-from tamp.perception.measure import PieceTrial, show_trial, similarity_stats, table_trial
+from tamp.perception.camera import PROFILES, KinectNoise
+from tamp.perception.measure import (
+    PieceTrial,
+    profile_show,
+    profile_table,
+    show_trial,
+    similarity_stats,
+    table_trial,
+)
 from tamp.perception.pipeline import Pipeline
-from tamp.perception.scenes import ShowPose, generated_layout, perception_station_camera
+from tamp.perception.scenes import (
+    ShowPose,
+    generated_layout,
+    perception_station_camera,
+    pose_table,
+)
 
 MODEL_PATH = Path(__file__).resolve().parents[1] / "data" / "similarity_model.json"
 TABLE_SEEDS = 2000
@@ -102,3 +117,72 @@ def calibrate(layouts: int = 60, shows: int = 150, seed: int = 0) -> dict[str, A
 def write_model(model: dict[str, Any], path: Path = MODEL_PATH) -> Path:
     write_atomic(path, json.dumps(model, indent=1) + "\n")
     return path
+
+
+# ----------------------------------------------------------------------------- tamp calibrate
+
+
+def measure_rendered(
+    scenes: int,
+    looks: int,
+    seed: int,
+    profile: str = "default",
+    progress: Callable[[int, int], None] | None = None,
+) -> Samples:
+    """The rendered world's looks: per scene, a table layout (``tamp generate --pieces
+    1+k%10 --seed seed+k``) looked at ``looks`` times, and a held piece (seeded SHOW pose,
+    a ten-piece layout behind it) shown ``looks`` times, through the sensor ``profile``."""
+    sensor = PROFILES[profile]
+    cam = perception_station_camera()
+    pipe = Pipeline(cam.camera)
+    rng = np.random.default_rng(seed)
+    samples = Samples()
+    for k, pose in enumerate(calibration_shows(scenes, seed)):
+        layout = generated_layout(1 + k % 10, seed + k)
+        table = profile_table(cam, pipe, layout, sensor, rng, looks)
+        for i in range(len(layout)):
+            seen = [t.pieces[i] for t in table if t.pieces[i].position_error is not None]
+            if len(seen) == looks:
+                samples.table.append(np.array([p.position_error for p in seen]))
+            _add_row(samples, "table", table[0].pieces[i])
+        behind = [p for p in generated_layout(10, seed + scenes + k) if p.shape != pose.shape]
+        shown = profile_show(cam, pipe, pose, sensor, rng, looks, behind)
+        found = [t for t in shown if t.rotation_error_deg is not None and t.position_error]
+        if len(found) == looks:
+            samples.show.append(np.array([t.rotation_error_deg for t in found]))
+            samples.in_hand.append(np.array([t.position_error for t in found]))
+        for t in shown:
+            _add_row(samples, "show", t)
+        if progress:
+            progress(k + 1, scenes)
+    pose_table(cam, ())
+    return samples
+
+
+def _add_row(samples: Samples, view: str, trial: PieceTrial) -> None:
+    if trial.found and trial.colour_ok and trial.similarities:
+        samples.rows[view].append((trial.shape, dict(trial.similarities)))
+
+
+def shape_tolerances() -> dict[str, Tolerance]:
+    """What each cavity forgives, from the outlines (``tamp.sim.insertion.tolerances``)."""
+    from tamp.sim.insertion import tolerances
+
+    return {
+        s: Tolerance(round(tolerances(s).offset, 7), round(tolerances(s).angle_deg, 4))
+        for s in SHAPE_IDS
+    }
+
+
+def geometric_judge(shape: str, dx: float, dy: float, angle_deg: float) -> bool:
+    """The geometric judgement (``tamp.sim.insertion.judge``, not physics): does the piece,
+    off its cavity's axis by (dx, dy) and turned by ``angle_deg``, pass into the cavity
+    when pushed in along the normal from 5 mm out?"""
+    from pydrake.math import RigidTransform, RollPitchYaw
+
+    from tamp.domain.shapes import PIECE_HEIGHT
+    from tamp.sim.insertion import judge
+
+    p: Any = np.array([dx, dy, PIECE_HEIGHT / 2 + 0.005])
+    X_WP = RigidTransform(RollPitchYaw(0.0, 0.0, np.radians(angle_deg)), p)
+    return judge(shape, X_WP, shape, RigidTransform()).fits

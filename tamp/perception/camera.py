@@ -103,6 +103,90 @@ def noisy_frames(
     return [add_noise(clean, noise, rng) for _ in range(count)]
 
 
+@dataclass(frozen=True)
+class SensorProfile:
+    """A sensor: the Kinect noise of every frame, and what degrades a whole scene.
+
+    ``lighting``: the range of a gain on the colour image drawn once per scene (an episode's
+    light), with each channel's gain up to ``tint`` apart (its colour); ``blur_px``: the std
+    of a Gaussian blur of the colour image (defocus); ``downsample``: the colour and depth
+    images seen at 1/n of the resolution (block means, repeated back to full size, so the
+    intrinsics stay); ``edge_holes``: the chance, per frame, that a depth pixel on a depth
+    edge (a step of more than 1 cm to a neighbour) reads nothing, as a Kinect's do."""
+
+    name: str = "default"
+    noise: KinectNoise = KinectNoise()
+    lighting: tuple[float, float] = (1.0, 1.0)
+    tint: float = 0.0
+    blur_px: float = 0.0
+    downsample: int = 1
+    edge_holes: float = 0.0
+
+    def scene(self, clean: Frame, rng: np.random.Generator) -> Frame:
+        """The scene as this sensor sees it before per-frame noise (one draw of the light)."""
+        if self == SensorProfile(self.name, self.noise):
+            return clean
+        gain = rng.uniform(*self.lighting) * (1.0 + self.tint * rng.uniform(-1.0, 1.0, 3))
+        rgb: Any = clean.rgb.astype(np.float64) * gain
+        depth: Any = clean.depth.astype(np.float64)
+        if self.blur_px > 0:
+            import cv2
+
+            rgb = cv2.GaussianBlur(rgb, (0, 0), self.blur_px)
+        if self.downsample > 1:
+            rgb, depth = _coarse(rgb, self.downsample), _coarse(depth, self.downsample)
+        return Frame(np.clip(np.rint(rgb), 0, 255).astype(np.uint8), depth.astype(np.float32))
+
+    def frames(self, scene: Frame, rng: np.random.Generator, count: int) -> list[Frame]:
+        """``count`` noisy frames of a scene this sensor sees (``scene``'s output)."""
+        frames = noisy_frames(scene, self.noise, rng, count)
+        if self.edge_holes <= 0:
+            return frames
+        edges = _depth_edges(scene.depth)
+        out = []
+        for f in frames:
+            lost = edges & (rng.random(edges.shape) < self.edge_holes)
+            out.append(Frame(f.rgb, np.where(lost, np.float32(np.inf), f.depth)))
+        return out
+
+
+def _coarse(image: Array, n: int) -> Array:
+    """``image`` at 1/n resolution (means of n x n blocks), repeated back to its size."""
+    h, w = image.shape[:2]
+    hh, ww = h - h % n, w - w % n
+    blocks = image[:hh, :ww].reshape(hh // n, n, ww // n, n, *image.shape[2:])
+    with np.errstate(invalid="ignore"):
+        small = blocks.mean(axis=(1, 3))
+    out = np.array(image, copy=True)
+    out[:hh, :ww] = np.repeat(np.repeat(small, n, axis=0), n, axis=1)
+    return out
+
+
+def _depth_edges(depth: npt.NDArray[np.float32], step: float = 0.01) -> npt.NDArray[np.bool_]:
+    """Pixels with a neighbour more than ``step`` nearer or farther (or unread)."""
+    z = np.where(np.isfinite(depth), depth, np.float32(100.0))
+    edge = np.zeros(z.shape, dtype=bool)
+    dy, dx = np.abs(np.diff(z, axis=0)) > step, np.abs(np.diff(z, axis=1)) > step
+    edge[1:] |= dy
+    edge[:-1] |= dy
+    edge[:, 1:] |= dx
+    edge[:, :-1] |= dx
+    return edge
+
+
+HARD = SensorProfile(
+    name="hard",
+    noise=KinectNoise(colour_std=10.0, dropout=0.01),
+    lighting=(0.6, 1.2),
+    tint=0.08,
+    blur_px=1.5,
+    downsample=2,
+    edge_holes=0.5,
+)
+"""A harder sensor: light drawn per scene, blur, half resolution, holes at depth edges."""
+PROFILES = {"default": SensorProfile(), "hard": HARD}
+
+
 class StationCamera:
     """The station's Kinect: a diagram context to pose the scene in, and its renders.
 

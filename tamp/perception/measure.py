@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from tamp.domain.shapes import get_shape
-from tamp.perception.camera import Frame, KinectNoise, StationCamera, noisy_frames
+from tamp.perception.camera import Frame, KinectNoise, SensorProfile, StationCamera, noisy_frames
 from tamp.perception.geometry import Array
 from tamp.perception.observation import HeldView, PerceivedBlob, Point, TableView
 from tamp.perception.pipeline import Pipeline, Result
@@ -226,3 +226,47 @@ def repeatability(series: Sequence[Sequence[float]]) -> float:
     if dof == 0:
         return 0.0
     return float(np.sqrt(sum(float(np.sum(d * d)) for d in dev) / dof))
+
+
+def profile_table(
+    cam: StationCamera,
+    pipeline: Pipeline,
+    layout: Sequence[PiecePose],
+    profile: SensorProfile,
+    rng: np.random.Generator,
+    looks: int,
+) -> list[TableTrial]:
+    """``looks`` observations of one layout through a sensor profile (one light per scene)."""
+    pose_table(cam, layout)
+    clean, _ = cam.render()
+    scene = profile.scene(clean, rng)
+    out = []
+    for _ in range(looks):
+        result = pipeline.table(profile.frames(scene, rng, pipeline.config.filter.frames))
+        assert isinstance(result.view, TableView)
+        out.append(score_table(result.view, layout, cam.camera.X_WC))
+    return out
+
+
+def profile_show(
+    cam: StationCamera,
+    pipeline: Pipeline,
+    show: ShowPose,
+    profile: SensorProfile,
+    rng: np.random.Generator,
+    looks: int,
+    table: Sequence[PiecePose] = (),
+) -> list[PieceTrial]:
+    """``looks`` close-up observations of a held piece through a sensor profile."""
+    X_WP = pose_show(cam, show, table)
+    clean, _ = cam.render()
+    scene = profile.scene(clean, rng)
+    out = []
+    for _ in range(looks):
+        frames = profile.frames(scene, rng, pipeline.config.filter.frames)
+        result = pipeline.show(frames, X_WP[:3, 3])
+        assert isinstance(result.view, HeldView)
+        out.append(
+            score_held(result.view, show.shape, X_WP, cam.camera.X_WC[:3, :3], show.distance)
+        )
+    return out
