@@ -21,6 +21,19 @@ from tamp.domain.params import Params
 from tamp.domain.shapes import SHAPE_IDS, Shape, get_shape
 from tamp.io import InputError, check_nesting, read_text, write_atomic
 
+try:  # the one input-error type, InputError(field, message, source), once it has landed
+    from tamp.errors import InputError as _Unified  # noqa: F401
+
+    def _error(field: str | None, message: str, source: str) -> InputError:
+        return InputError(field, message, source)  # type: ignore[arg-type]
+
+except ImportError:  # until then tamp.io's InputError(source, message)
+
+    def _error(field: str | None, message: str, source: str) -> InputError:
+        where = f"field '{field}': " if field is not None else ""
+        return InputError(source, where + message)
+
+
 SCHEMA = "tamp-noise-model"
 VERSION = 1
 VIEWS = ("table", "show")
@@ -109,7 +122,9 @@ class NoiseModel:
         """The tightest tolerance over ``shapes`` (the belief has one level per instance)."""
         known = [self.tolerances[s] for s in shapes if s in self.tolerances]
         if not known:
-            raise InputError("noise model", f"no tolerance for any of {', '.join(shapes)}")
+            raise _error(
+                "tolerances", f"no tolerance for any of {', '.join(shapes)}", "noise model"
+            )
         return Tolerance(min(t.position_m for t in known), min(t.rotation_deg for t in known))
 
     def similarity(self, view: str = "table") -> MeasuredSimilarity:
@@ -253,7 +268,7 @@ class _Reader:
 
     def fail(self, where: str, why: str, value: Any = None) -> InputError:
         got = "" if value is None else f", got {_show(value)}"
-        return InputError(self.source, f"field '{where}': {why}{got}")
+        return _error(where, f"{why}{got}", self.source)
 
     def obj(self, x: Any, where: str, keys: Sequence[str] | None) -> Mapping[str, Any]:
         if not isinstance(x, dict):
@@ -322,16 +337,16 @@ def loads(text: str, source: str = "noise model") -> NoiseModel:
         out: dict[str, Any] = {}
         for key, value in pairs:
             if key in out:
-                raise InputError(source, f"field {key[:40]!r} appears twice in one object")
+                raise _error(key[:40], "appears twice in one object", source)
             out[key] = value
         return out
 
     try:
         data = json.loads(text, parse_constant=float, object_pairs_hook=unique)
     except json.JSONDecodeError as e:
-        raise InputError(source, f"invalid JSON at line {e.lineno}: {e.msg}") from None
+        raise _error(None, f"invalid JSON at line {e.lineno}: {e.msg}", source) from None
     except (ValueError, RecursionError) as e:
-        raise InputError(source, f"invalid JSON: {e}") from None
+        raise _error(None, f"invalid JSON: {e}", source) from None
     return from_dict(data, source)
 
 
