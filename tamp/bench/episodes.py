@@ -41,6 +41,7 @@ from tamp.io import (
     load_json,
     write_atomic,
 )
+from tamp.planners.pomdp.config import decision_budget
 from tamp.planners.registry import get_planner
 from tamp.worlds.abstract import AbstractWorld, FaultConfig
 
@@ -71,6 +72,9 @@ class EpisodeSpec:
     experiment: str = ""
     forced_failures: ForcedFailures = "thesis"
     world: WorldName = "abstract"
+    # An online policy's budget per decision (None: the policy's default).
+    simulations: int | None = None
+    decision_s: float | None = None
 
     def __post_init__(self) -> None:
         if self.world not in WORLDS:
@@ -93,6 +97,9 @@ class EpisodeSpec:
         fields["params"] = self.params.to_dict()  # calibration fields only where set
         if self.world == "abstract":
             del fields["world"]  # so the logs written before the field existed still resume
+        for name in ("simulations", "decision_s"):  # as for world
+            if fields[name] is None:
+                del fields[name]
         digest = hashlib.sha256(json.dumps(fields, sort_keys=True).encode()).hexdigest()
         where = "" if self.world == "abstract" else f"{self.world}:"
         return f"{where}{self.planner}:{self.encoding}-s{self.seed}-{digest[:12]}"
@@ -139,8 +146,9 @@ class EpisodeRecord:
 
 
 def default_encoding(planner: str) -> str:
-    """The classical encoding where the planner takes it, else the HTN."""
-    return "classical" if "classical" in get_planner(planner).encodings else "htn"
+    """The classical encoding where the planner takes it, else its own (htn, pomdp)."""
+    encodings = get_planner(planner).encodings
+    return "classical" if "classical" in encodings else min(encodings)
 
 
 def make_instance(spec: EpisodeSpec) -> Instance:
@@ -166,6 +174,8 @@ def run_spec(spec: EpisodeSpec) -> EpisodeRecord:
         timeout_s=spec.timeout_s,
         max_replans=spec.max_replans,
         forced_failures=spec.forced_failures,
+        budget=decision_budget(spec.simulations, spec.decision_s),
+        seed=spec.seed,
     )
     start = time.perf_counter()
     inst = make_instance(spec) if spec.world == "abstract" else None

@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING
 
 from tamp.cli.ask import terminal_asker
 from tamp.cli.common import EXIT_FAILED, EXIT_OK
+from tamp.cli.pomdp import decision_budget
 from tamp.errors import TampError
 
 if TYPE_CHECKING:
@@ -43,10 +44,9 @@ def run_drake(args: argparse.Namespace) -> int:
     from tamp.bench.episodes import default_encoding
     from tamp.cli.calibrate import model_params
     from tamp.domain.params import Params
-    from tamp.executive.loop import ExecutiveConfig, run_episode
+    from tamp.executive.loop import ExecutiveConfig, Replanning, run_episode, solve_with
     from tamp.executive.timeline import format_summary, format_timeline
     from tamp.planners.results import PlanResult
-    from tamp.planners.runner import solve
     from tamp.worlds.drake import DrakeConfig, DrakeWorld, ProgressWorld
 
     if args.instance is not None:
@@ -71,6 +71,8 @@ def run_drake(args: argparse.Namespace) -> int:
         timeout_s=args.timeout,
         max_replans=args.max_replans,
         forced_failures=args.forced_failures,
+        budget=decision_budget(args),
+        seed=args.seed,
     )
     start = time.perf_counter()
     ask = terminal_asker() if args.ask else None
@@ -79,12 +81,10 @@ def run_drake(args: argparse.Namespace) -> int:
             print(f"Meshcat: {world.meshcat.web_url()}")
         with tqdm(total=0, unit="action", file=sys.stderr, disable=args.quiet) as bar:
 
-            def solve_counted(
-                problem: Instance, planner: str, encoding: str, timeout_s: float, mb: int | None
-            ) -> PlanResult:
+            def solve_counted(problem: Instance, planning: Replanning) -> PlanResult:
                 # The bar's total is the actions done plus the new plan's: "k of n" that
                 # grows on a replan, since the world sees actions, never the plan.
-                result = solve(problem, planner, encoding, timeout_s, mb)
+                result = solve_with(problem, planning)
                 bar.total = bar.n + len(result.plan)
                 bar.refresh()
                 return result

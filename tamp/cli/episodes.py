@@ -27,6 +27,7 @@ from tamp.cli.common import (
     words,
 )
 from tamp.cli.drake import DRAKE_PLANNER
+from tamp.cli.pomdp import add_budget, decision_budget
 from tamp.errors import TampError
 from tamp.io import check_writable
 
@@ -76,6 +77,7 @@ def _add_common(p: argparse.ArgumentParser, many: bool) -> None:
         "--pose-softness", type=positive, default=0.1,
         help="width of the pose-error model's rise around the tolerance (default 0.1)",
     )  # fmt: skip
+    add_budget(p)
 
 
 def add_parsers(sub: SubParsers) -> None:
@@ -176,6 +178,8 @@ def run_run(args: argparse.Namespace) -> int:
         timeout_s=args.timeout,
         max_replans=args.max_replans,
         forced_failures=args.forced_failures,
+        budget=decision_budget(args),
+        seed=args.seed,
     )
     from tamp.cli.status import live_status
 
@@ -292,6 +296,8 @@ def run_evaluate(args: argparse.Namespace) -> int:
             forced_failures=args.forced_failures,
             world=args.world,
             params=params,
+            simulations=args.simulations,
+            decision_s=args.decision_seconds,
         )
         for (name, encoding), f, guess in itertools.product(planners, faults, args.feedback_guess)
         for seed in range(args.seed, args.seed + args.episodes)

@@ -197,8 +197,10 @@ def run_planners(args: argparse.Namespace) -> int:
 
     print(f"{'name':19}{'encodings':18}{'costs':10}{'optimal':9}{'timeout':9}description")
     for s in PLANNERS.values():
+        online = f" [online, anytime; budget: {s.budget}]" if s.kind == "policy" else ""
         print(
             f"{s.name:19}{','.join(sorted(s.encodings)):18}{s.costs:10}"
             f"{'yes' if s.optimal else 'no':9}{'yes' if s.timeout else 'no':9}{s.description}"
+            + online
         )
     return EXIT_OK

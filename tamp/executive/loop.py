@@ -58,17 +58,49 @@ from tamp.executive.events import (
     ReplanReason,
 )
 from tamp.planners.results import PlanResult, Status
+from tamp.planners.pomdp.config import DecisionBudget, PomcpConfig
+from tamp.planners.registry import get_planner
 from tamp.planners.runner import solve
 from tamp.worlds.base import World
 
-SolveFn = Callable[[Instance, str, str, float, int | None], PlanResult]
 ForcedFailures = Literal["thesis", "rise", "off"]
 FORCED_FAILURES: tuple[ForcedFailures, ...] = ("thesis", "rise", "off")
 
 
 @dataclass(frozen=True)
+@dataclass(frozen=True)
+class Replanning:
+    """A plan-and-replan planner from the registry: which, on which encoding, with what
+    limits (the runner kills it at ``timeout_s`` plus a grace)."""
+
+    planner: str = "fast-downward"
+    encoding: str = "classical"
+    timeout_s: float = 60.0
+    memory_mb: int | None = None
+
+
+PlannerConfig = Replanning | PomcpConfig
+"""How the executive decides: plan and replan, or ask an online policy at every step."""
+
+SolveFn = Callable[[Instance, Replanning], PlanResult]
+"""What plans for a plan-and-replan executive (by default ``solve_with``: the runner)."""
+
+
+def solve_with(problem: Instance, planning: Replanning) -> PlanResult:
+    """Solve with the runner: isolated, validated (``tamp.planners.runner.solve``)."""
+    return solve(
+        problem, planning.planner, planning.encoding, planning.timeout_s, planning.memory_mb
+    )
+
+
 class ExecutiveConfig:
-    """Which planner plans, with what limits."""
+    """Which planner decides, with what limits.
+
+    ``planner`` names a registry entry: a plan-and-replan planner gets ``encoding``,
+    ``timeout_s`` and ``memory_mb``; an online policy (``pomcp``) gets ``budget`` per
+    decision (default: the policy's) and ``seed``. ``planning`` is the typed configuration
+    the executive runs. ``max_replans`` bounds replans (for a policy: surprises).
+    """
 
     planner: str = "fast-downward"
     encoding: str = "classical"
@@ -77,6 +109,14 @@ class ExecutiveConfig:
     max_replans: int = 20
     forced_failures: ForcedFailures = "thesis"
 
+    budget: DecisionBudget | None = None
+    seed: int = 0
+
+    @property
+    def planning(self) -> PlannerConfig:
+        if get_planner(self.planner).kind == "policy":
+            return PomcpConfig(self.planner, self.budget or DecisionBudget(), self.seed)
+        return Replanning(self.planner, self.encoding, self.timeout_s, self.memory_mb)
 
 @dataclass
 class _Tally:
@@ -101,6 +141,7 @@ class _Tally:
     planning_s: float = 0.0
     plans: int = 0
     first_cost: float | None = None
+    replans: int = 0
 
 
 def run_episode(
@@ -111,34 +152,19 @@ def run_episode(
     """Run one episode in ``world`` (reset here, once) until success or failure.
 
     The executive starts from what ``reset`` returns and plans from its belief: neither
-    ever holds the truth, which stays in the world.
+    ever holds the truth, which stays in the world. ``solve_fn`` replaces the runner for a
+    plan-and-replan planner; an online policy is asked at every step instead.
     """
     cfg = config or ExecutiveConfig()
-    plan_with: SolveFn = solve_fn or solve
+    planning = cfg.planning
     start = time.perf_counter()
     instance = world.reset()
     belief = BeliefState.from_instance(instance)
     t = _Tally()
-    failure = ""
-    while not belief.done:
-        if t.plans > cfg.max_replans:
-            failure = f"replanning budget of {cfg.max_replans} spent"
-            break
-        problem = belief.to_instance()
-        result = plan_with(problem, cfg.planner, cfg.encoding, cfg.timeout_s, cfg.memory_mb)
-        t.plans += 1
-        t.planning_s += result.wall_time_s
-        # A planner that ran out of time may still hand over its best validated plan.
-        usable = result.status.has_plan or (result.status is Status.TIMEOUT and bool(result.plan))
-        t.events.append(_plan_event(t.plans, result, None if usable else problem))
-        if not usable:
-            failure = f"planning failed ({result.status.value}): {result.message[:200]}"
-            break
-        if t.first_cost is None:
-            t.first_cost = result.cost
-        belief, replan = _execute_plan(belief, result.plan, world, t, cfg.forced_failures)
-        if replan is not None:
-            t.events.append(replan)
+    if isinstance(planning, PomcpConfig):
+        belief, failure = _act_online(belief, world, planning, cfg, t)
+    else:
+        belief, failure = _plan_and_replan(belief, world, planning, cfg, solve_fn or solve_with, t)
     success = belief.done and not failure
     reasons = Counter(e.reason.value for e in t.events if isinstance(e, ReplanEvent))
     t.events.append(EndEvent(success, failure or "every piece inserted"))
@@ -146,13 +172,13 @@ def run_episode(
         instance=instance.name,
         pieces=instance.n,
         planner=cfg.planner,
-        encoding=cfg.encoding,
+        encoding=ONLINE_ENCODING if isinstance(planning, PomcpConfig) else cfg.encoding,
         success=success,
         failure=failure,
         executed_cost=t.cost,
         first_plan_cost=t.first_cost,
         plans=t.plans,
-        replans=max(0, t.plans - 1),
+        replans=t.replans,
         questions=t.questions,
         actions=t.steps,
         table_observations=t.table,
@@ -175,6 +201,76 @@ def run_episode(
 
 
 def _plan_event(index: int, r: PlanResult, instance: Instance | None) -> PlanEvent:
+def _plan_and_replan(
+    belief: BeliefState,
+    world: World,
+    planning: Replanning,
+    cfg: ExecutiveConfig,
+    plan_with: SolveFn,
+    t: _Tally,
+) -> tuple[BeliefState, str]:
+    """Algorithms 2 and 3: plan, execute until a surprise, replan; the failure, or ""."""
+    while not belief.done:
+        if t.plans > cfg.max_replans:
+            return belief, f"replanning budget of {cfg.max_replans} spent"
+        problem = belief.to_instance()
+        result = plan_with(problem, planning)
+        t.plans += 1
+        t.replans = max(0, t.plans - 1)
+        t.planning_s += result.wall_time_s
+        # A planner that ran out of time may still hand over its best validated plan.
+        usable = result.status.has_plan or (result.status is Status.TIMEOUT and bool(result.plan))
+        t.events.append(_plan_event(t.plans, result, None if usable else problem))
+        if not usable:
+            return belief, f"planning failed ({result.status.value}): {result.message[:200]}"
+        if t.first_cost is None:
+            t.first_cost = result.cost
+        belief, replan = _execute_plan(belief, result.plan, world, t, cfg.forced_failures)
+        if replan is not None:
+            t.events.append(replan)
+    return belief, ""
+
+
+ONLINE_ENCODING = "pomdp"
+
+
+def max_decisions(pieces: int) -> int:
+    """A policy's decisions per episode before the executive gives up (a loop guard)."""
+    return 20 * pieces + 20
+
+
+def _act_online(
+    belief: BeliefState, world: World, policy: PomcpConfig, cfg: ExecutiveConfig, t: _Tally
+) -> tuple[BeliefState, str]:
+    """Ask the policy for a macro at every step, execute it, and ask again; a surprise that
+    cuts a macro short counts as a replan. The failure, or ""."""
+    from tamp.planners.pomdp.policy import decide  # pomdp-py loads only for a policy
+
+    limit = max_decisions(belief.base.n)
+    while not belief.done:
+        if t.replans > cfg.max_replans:
+            return belief, f"replanning budget of {cfg.max_replans} spent"
+        if t.plans >= limit:
+            return belief, f"decision limit of {limit} reached"
+        d = decide(belief, policy, t.plans)
+        t.plans += 1
+        t.planning_s += d.wall_time_s
+        expected = d.expected_cost if math.isfinite(d.expected_cost) else None
+        t.events.append(
+            PlanEvent(t.plans, policy.planner, ONLINE_ENCODING, "solved", expected, d.actions,
+                      d.wall_time_s, None, d.message)
+        )  # fmt: skip
+        if t.first_cost is None:
+            t.first_cost = expected
+        if not d.actions:
+            return belief, f"the policy chose {d.macro}, which has no action"
+        belief, replan = _execute_plan(belief, d.actions, world, t, cfg.forced_failures)
+        if replan is not None and replan.reason is not ReplanReason.PLAN_EXHAUSTED:
+            t.events.append(replan)
+            t.replans += 1
+    return belief, ""
+
+
     """``instance`` is given exactly when the result brought no usable plan."""
     note = r.message[:500] if instance is not None else ""
     if instance is None and not r.status.has_plan:

@@ -15,8 +15,10 @@ from typing import Literal
 from tamp.encodings.costs import CostMode
 from tamp.errors import PlannerError, UnsupportedError
 
-Encoding = Literal["classical", "htn"]
-ENCODINGS: tuple[Encoding, ...] = ("classical", "htn")
+Encoding = Literal["classical", "htn", "pomdp"]
+ENCODINGS: tuple[Encoding, ...] = ("classical", "htn")  # what plan-and-replan planners take
+POLICY_ENCODING: Encoding = "pomdp"  # an online policy's model (docs/pomdp.md)
+PlannerKind = Literal["plan", "policy"]
 
 
 @dataclass(frozen=True)
@@ -26,7 +28,9 @@ class PlannerSpec:
     ``costs`` is the cost flavour it is given ("none": the planner ignores costs, so it
     gets the problem without its metric and its result is marked cost-blind).
     ``optimal``: proves optimal cost. ``timeout``: honours UP's timeout by itself (the
-    runner enforces a hard limit on every planner anyway).
+    runner enforces a hard limit on every planner anyway). ``kind``: "plan" (a planner
+    the executive plans and replans with) or "policy" (an online, anytime policy the
+    executive asks at every step, with ``budget``: what bounds one decision).
     """
 
     name: str
@@ -37,6 +41,8 @@ class PlannerSpec:
     numeric: bool
     timeout: bool
     description: str
+    kind: PlannerKind = "plan"
+    budget: str = ""
 
     @property
     def cost_blind(self) -> bool:
@@ -44,7 +50,7 @@ class PlannerSpec:
 
     def check(self, encoding: str) -> None:
         """Refuse, with the reason, an encoding this planner cannot solve."""
-        if encoding not in ENCODINGS:
+        if encoding not in (*ENCODINGS, POLICY_ENCODING):
             raise PlannerError(
                 f"unknown encoding {encoding!r} (choose from {', '.join(ENCODINGS)})"
             )
@@ -98,6 +104,9 @@ PLANNERS: Mapping[str, PlannerSpec] = MappingProxyType(
                   "LPG (cost-blind; needs the pkg_resources fix)"),
             _spec("tamp-htn", "tamp-htn", ("htn",), "real", True, False, True,
                   "tamp's own branch-and-bound HTN planner (optimal)"),
+            PlannerSpec("pomcp", "pomdp-py", frozenset({"pomdp"}), "real", False, False, True,
+                        "online POMCP (pomdp-py) over the POMDP of docs/pomdp.md",
+                        kind="policy", budget="simulations or seconds per decision"),
         )
     }
 )  # fmt: skip

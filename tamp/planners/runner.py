@@ -37,6 +37,7 @@ from tamp.encodings.costs import CostMode
 from tamp.encodings.ground import GroundAction, to_domain
 from tamp.encodings.htn import encode_htn
 from tamp.encodings.split import original_name
+from tamp.errors import UnsupportedError
 from tamp.planners.registry import PlannerSpec, get_planner
 from tamp.planners.results import PlanResult, Status
 from tamp.processes import guard_group, kill_tree, watch_pipe
@@ -152,6 +153,8 @@ def solve(
     """Solve ``inst`` with a registered planner and return the validated result."""
     spec = get_planner(planner)
     spec.check(encoding)
+    if spec.kind == "policy":
+        raise UnsupportedError(f"{planner} is an online policy: run it with tamp run or evaluate")
     start = time.perf_counter()
     graph = belief_graph(inst)  # once: the child encodes with it, the validation reuses it
     ctx = mp.get_context("fork")

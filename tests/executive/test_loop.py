@@ -14,10 +14,15 @@ from tamp.domain.instance import Instance, from_dict
 from tamp.domain.observations import Outcome
 from tamp.domain.params import Params
 from tamp.executive.events import ActionEvent, OutcomeEvent, PlanEvent, ReplanEvent, ReplanReason
-from tamp.executive.loop import ExecutiveConfig, _entropy_rose, run_episode
+from tamp.executive.loop import (
+    ExecutiveConfig,
+    Replanning,
+    _entropy_rose,
+    run_episode,
+    solve_with,
+)
 from tamp.executive.timeline import format_summary, format_timeline
 from tamp.planners.results import PlanResult, Status
-from tamp.planners.runner import solve
 from tamp.worlds.abstract import AbstractWorld, FaultConfig
 
 NO_NOISE = FaultConfig(perception_noise=0.0)
@@ -113,8 +118,10 @@ def test_the_replanning_budget_ends_the_episode() -> None:
 
 
 def test_a_planning_failure_fails_the_episode_cleanly() -> None:
-    def unsolvable(inst: Instance, planner: str, enc: str, t: float, m: int | None) -> PlanResult:
-        return PlanResult(Status.UNSOLVABLE, planner, enc, (), (), None, 0.1, None, "", False, "no")
+    def unsolvable(inst: Instance, c: Replanning) -> PlanResult:
+        return PlanResult(
+            Status.UNSOLVABLE, c.planner, c.encoding, (), (), None, 0.1, None, "", False, "no"
+        )
 
     inst = generate(1, 1)
     episode = run_episode(AbstractWorld(inst, 1), solve_fn=unsolvable)
@@ -150,8 +157,8 @@ def test_direct_insertion_is_refused_when_entropy_rose_past_the_threshold() -> N
 
 
 def test_a_timed_out_planner_hands_over_its_best_plan() -> None:
-    def timed_out(inst: Instance, planner: str, enc: str, t: float, m: int | None) -> PlanResult:
-        return replace(solve(inst, "fast-downward", enc, t, m), status=Status.TIMEOUT)
+    def timed_out(inst: Instance, c: Replanning) -> PlanResult:
+        return replace(solve_with(inst, c), status=Status.TIMEOUT)
 
     inst = generate(1, 2)
     episode = run_episode(AbstractWorld(inst, 2), solve_fn=timed_out)
@@ -163,9 +170,9 @@ def test_a_timed_out_planner_hands_over_its_best_plan() -> None:
 def test_no_planning_instance_carries_the_truth() -> None:
     seen: list[Instance] = []
 
-    def recording(inst: Instance, planner: str, enc: str, t: float, m: int | None) -> PlanResult:
+    def recording(inst: Instance, c: Replanning) -> PlanResult:
         seen.append(inst)
-        return solve(inst, "fast-downward", enc, t, m)
+        return solve_with(inst, c)
 
     inst = generate(2, 5)
     assert inst.truth is not None
@@ -187,3 +194,16 @@ def test_the_summary_counts_the_worlds_diagnostics() -> None:
     s = run_episode(RotationMissWorld(inst, 2, NO_NOISE)).summary
     assert s.success and s.rotation_misses == inst.n and s.wrong_answers == 0
     assert run_episode(AbstractWorld(inst, 2, NO_NOISE)).summary.rotation_misses < inst.n
+
+
+def test_the_executive_hands_its_planner_a_typed_configuration() -> None:
+    seen: list[Replanning] = []
+
+    def recording(inst: Instance, c: Replanning) -> PlanResult:
+        seen.append(c)
+        return solve_with(inst, c)
+
+    config = ExecutiveConfig(planner="fast-downward", timeout_s=30.0, memory_mb=2048)
+    assert config.planning == Replanning("fast-downward", "classical", 30.0, 2048)
+    assert run_episode(AbstractWorld(generate(1, 3), 3), config, recording).summary.success
+    assert seen == [config.planning]
