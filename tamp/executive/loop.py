@@ -57,9 +57,9 @@ from tamp.executive.events import (
     ReplanEvent,
     ReplanReason,
 )
-from tamp.planners.results import PlanResult, Status
 from tamp.planners.pomdp.config import DecisionBudget, PomcpConfig
 from tamp.planners.registry import get_planner
+from tamp.planners.results import PlanResult, Status
 from tamp.planners.runner import solve
 from tamp.worlds.base import World
 
@@ -67,7 +67,6 @@ ForcedFailures = Literal["thesis", "rise", "off"]
 FORCED_FAILURES: tuple[ForcedFailures, ...] = ("thesis", "rise", "off")
 
 
-@dataclass(frozen=True)
 @dataclass(frozen=True)
 class Replanning:
     """A plan-and-replan planner from the registry: which, on which encoding, with what
@@ -93,6 +92,7 @@ def solve_with(problem: Instance, planning: Replanning) -> PlanResult:
     )
 
 
+@dataclass(frozen=True)
 class ExecutiveConfig:
     """Which planner decides, with what limits.
 
@@ -108,7 +108,6 @@ class ExecutiveConfig:
     memory_mb: int | None = None
     max_replans: int = 20
     forced_failures: ForcedFailures = "thesis"
-
     budget: DecisionBudget | None = None
     seed: int = 0
 
@@ -117,6 +116,7 @@ class ExecutiveConfig:
         if get_planner(self.planner).kind == "policy":
             return PomcpConfig(self.planner, self.budget or DecisionBudget(), self.seed)
         return Replanning(self.planner, self.encoding, self.timeout_s, self.memory_mb)
+
 
 @dataclass
 class _Tally:
@@ -140,8 +140,8 @@ class _Tally:
     insert_attempts: int = 0
     planning_s: float = 0.0
     plans: int = 0
-    first_cost: float | None = None
     replans: int = 0
+    first_cost: float | None = None
 
 
 def run_episode(
@@ -200,7 +200,6 @@ def run_episode(
     return Episode(summary, tuple(t.events))
 
 
-def _plan_event(index: int, r: PlanResult, instance: Instance | None) -> PlanEvent:
 def _plan_and_replan(
     belief: BeliefState,
     world: World,
@@ -271,6 +270,7 @@ def _act_online(
     return belief, ""
 
 
+def _plan_event(index: int, r: PlanResult, instance: Instance | None) -> PlanEvent:
     """``instance`` is given exactly when the result brought no usable plan."""
     note = r.message[:500] if instance is not None else ""
     if instance is None and not r.status.has_plan:
