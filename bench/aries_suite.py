@@ -13,26 +13,14 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import Any
 
+from tamp.bench.benchmarks import aries_suite
 from tamp.bench.experiment import run_suite
-from tamp.bench.suite import Point, Suite
+from tamp.bench.report import markdown_table, write_markdown
 
 ROOT = Path(__file__).resolve().parents[1]
 RUNS = ROOT / "build" / "bench-aries"
-
-
-def suite(instances: int, timeout: float) -> Suite:
-    """fast-downward-opt takes only the classical encoding, aries-opt only the HTN."""
-    return Suite(
-        source="bench/aries_suite.py",
-        name="aries-opt",
-        description="aries-opt (HTN) versus fast-downward-opt (classical)",
-        points=tuple(Point.generated(1 + i % 3, 1000 + i) for i in range(instances)),
-        planners=("fast-downward-opt", "aries-opt"),
-        encodings=("classical", "htn"),
-        timeout=timeout,
-        memory_mb=None,
-    )
 
 
 def main() -> int:
@@ -49,11 +37,11 @@ def main() -> int:
         help="report to write (default bench/results/aries-opt.md)",
     )
     args = parser.parse_args()
-    outcome = run_suite(suite(args.instances, args.timeout), RUNS, args.jobs, args.resume)
+    outcome = run_suite(aries_suite(args.instances, args.timeout), RUNS, args.jobs, args.resume)
     if outcome.lost:
         print(f"{len(outcome.lost)} runs could not execute; run again to retry them")
         return 1
-    by_problem: dict[str, dict[str, dict]] = {}
+    by_problem: dict[str, dict[str, dict[str, Any]]] = {}
     for r in outcome.records:
         by_problem.setdefault(r["problem"], {})[r["planner"]] = r
     rows = [(p["fast-downward-opt"], p["aries-opt"]) for p in by_problem.values()]
@@ -68,20 +56,20 @@ def main() -> int:
         f"{len(equal)}/{len(solved)} of those equal fast-downward-opt's cost to 1e-3.",
         "Regenerate: `python bench/aries_suite.py`.",
         "",
-        "| instance | pieces | fd-opt cost | fd-opt s | aries-opt status | cost | s |",
-        "|---|---|---|---|---|---|---|",
+        *markdown_table(
+            ("instance", "pieces", "fd-opt cost", "fd-opt s", "aries-opt status", "cost", "s"),
+            [_row(ref, ar) for ref, ar in rows],
+        ),
     ]
-    for ref, ar in rows:
-        name = f"gen-n{ref['pieces']}-s{ref['seed']}"  # generate's own name of the instance
-        cost = "-" if ar["cost"] is None else f"{ar['cost']:.4f}"
-        lines.append(
-            f"| {name} | {ref['pieces']} | {ref['cost']:.4f} | {ref['wall_time_s']:.1f} | "
-            f"{ar['status']} | {cost} | {ar['wall_time_s']:.1f} |"
-        )
-    args.output.parent.mkdir(parents=True, exist_ok=True)
-    args.output.write_text("\n".join(lines) + "\n")
-    print("\n".join(lines))
+    print(write_markdown(args.output, lines), end="")
     return 0
+
+
+def _row(ref: dict[str, Any], ar: dict[str, Any]) -> tuple[str, ...]:
+    name = f"gen-n{ref['pieces']}-s{ref['seed']}"  # generate's own name of the instance
+    cost = "-" if ar["cost"] is None else f"{ar['cost']:.4f}"
+    return (name, str(ref["pieces"]), f"{ref['cost']:.4f}", f"{ref['wall_time_s']:.1f}",
+            ar["status"], cost, f"{ar['wall_time_s']:.1f}")  # fmt: skip
 
 
 if __name__ == "__main__":

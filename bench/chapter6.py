@@ -15,9 +15,14 @@ from __future__ import annotations
 import argparse
 import shutil
 from collections.abc import Sequence
-from dataclasses import dataclass, field
 from pathlib import Path
 
+from tamp.bench.benchmarks import (
+    CHAPTER6_FAULTS,
+    CHAPTER6_OPTIMAL,
+    chapter6_settings,
+    chapter6_specs,
+)
 from tamp.bench.episode_report import (
     GroupStats,
     compare_guesses,
@@ -27,88 +32,10 @@ from tamp.bench.episode_report import (
     summarise,
     write_plots,
 )
-from tamp.bench.episodes import EpisodeRecord, EpisodeSpec, default_encoding, run_episodes
+from tamp.bench.episodes import EpisodeRecord, run_episodes
 from tamp.bench.machine import machine_line
-from tamp.domain.params import FeedbackGuess, Params
-from tamp.executive.loop import ForcedFailures
-from tamp.worlds.abstract import FaultConfig
 
 ROOT = Path(__file__).resolve().parents[1]
-# The contingencies the thesis met (section 6.2): precarious grasps, misses, a fallible user.
-FAULTS = FaultConfig(wrong_answer_rate=0.05, grasp_failure_rate=0.05, poor_grasp_rate=0.1)
-# Optimal within a minute up to six pieces (fast-downward-opt: four); lama alone beyond.
-OPTIMAL = "tamp-htn"
-# A poor grasp as in the thesis's figure 6.1 (0.78 -> 0.45): our good-grasp similarity is
-# about 1, so the factor that lands near 0.45 is lower than the thesis's ratio.
-POOR = FaultConfig(
-    wrong_answer_rate=0.05, grasp_failure_rate=0.05, poor_grasp_rate=0.5,
-    poor_grasp_factor=(0.35, 0.55),
-)  # fmt: skip
-
-
-@dataclass(frozen=True)
-class Setting:
-    experiment: str
-    pieces: int
-    planners: tuple[str, ...]
-    colours: tuple[str, ...] | None = None
-    one_per_colour: bool = False
-    params: Params = field(default_factory=Params)
-    faults: FaultConfig = FAULTS
-    guesses: tuple[FeedbackGuess, ...] = ("ml",)
-    forced: ForcedFailures = "thesis"
-
-
-def settings(lama: str, optimal: str | None) -> list[Setting]:
-    small = (lama, optimal) if optimal else (lama,)
-    both: tuple[FeedbackGuess, ...] = ("ml", "any")
-    return [
-        Setting("1. one piece", 1, small),
-        Setting("1. one piece, b_min = 0", 1, small, params=Params(b_min=0.0)),
-        Setting("1. one piece, b_min = 1", 1, small, params=Params(b_min=1.0)),
-        Setting("1. one piece, rho = 300", 1, small, params=Params(rho=300.0)),
-        Setting("1. one piece, poor grasps 50%", 1, small, faults=POOR),
-        Setting("2. one piece per colour", 4, small, one_per_colour=True),
-        Setting("3. three blue pieces", 3, small, colours=("blue",), guesses=both),
-        Setting("3. three red pieces", 3, small, colours=("red",), guesses=both),
-        # Without the thesis's forced failures a cost-blind planner never asks:
-        Setting(
-            "3. three blue pieces, forced failures rise",
-            3,
-            (lama,),
-            colours=("blue",),
-            forced="rise",
-        ),
-        Setting(
-            "3. three red pieces, forced failures rise", 3, (lama,), colours=("red",), forced="rise"
-        ),
-        Setting("4. blue and red, six pieces", 6, small, colours=("blue", "red"), guesses=both),
-        Setting("4. all ten pieces", 10, (lama,), guesses=both),
-    ]
-
-
-def specs_of(s: Setting, episodes: int, timeout_s: float) -> list[EpisodeSpec]:
-    return [
-        EpisodeSpec(
-            pieces=s.pieces,
-            seed=seed,
-            planner=planner,
-            encoding=default_encoding(planner),
-            faults=s.faults,
-            feedback_guess=guess,
-            params=s.params,
-            colours=s.colours,
-            one_per_colour=s.one_per_colour,
-            timeout_s=timeout_s,
-            experiment=s.experiment,
-            forced_failures=s.forced,
-        )
-        for planner in s.planners
-        for guess in s.guesses
-        for seed in range(episodes)
-    ]
-
-
 THESIS = {
     "1.": "Thesis: the number of table observations before acting follows from delta and "
     "eps_max, and rho only adds extra ones; b_min = 0 or 1 makes the system never or always "
@@ -140,7 +67,7 @@ def render(records: Sequence[EpisodeRecord], wall: float, episodes: int) -> str:
         "",
         f"`bench/chapter6.py --episodes {episodes}`: {len(records)} episodes, "
         f"{wall:.0f} s wall time. Seeds 0..{episodes - 1} for every setting. Faults unless "
-        f"noted: {FAULTS.label}, poor grasps scale similarities by 0.5-0.8. Costs over "
+        f"noted: {CHAPTER6_FAULTS.label}, poor grasps scale similarities by 0.5-0.8. Costs over "
         f"successful episodes, by the spec's formulas at execution time. Machine: "
         f"{machine_line()}.",
         "",
@@ -175,7 +102,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--scheduler", default=None, help="tcp://HOST:PORT of a Dask scheduler")
     ap.add_argument("--planner", default="fast-downward", help="satisficing planner")
     ap.add_argument(
-        "--optimal", default=OPTIMAL, help="optimal planner for the small experiments ('' skips)"
+        "--optimal",
+        default=CHAPTER6_OPTIMAL,
+        help="optimal planner for the small experiments ('' skips)",
     )
     ap.add_argument("--timeout", type=float, default=60.0, help="seconds per planning call")
     ap.add_argument("--out", type=Path, default=ROOT / "bench" / "results", help="results dir")
@@ -183,8 +112,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         "--resume", action="store_true", help="go on with an interrupted run's episodes"
     )
     args = ap.parse_args(argv)
-    cfgs = settings(args.planner, args.optimal or None)
-    specs = [spec for s in cfgs for spec in specs_of(s, args.episodes, args.timeout)]
+    cfgs = chapter6_settings(args.planner, args.optimal or None)
+    specs = [spec for s in cfgs for spec in chapter6_specs(s, args.episodes, args.timeout)]
     raw = ROOT / "build" / "chapter6"
     if not args.resume:  # a benchmark measures afresh unless told to go on
         shutil.rmtree(raw, ignore_errors=True)

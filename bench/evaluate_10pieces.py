@@ -19,31 +19,13 @@ from dataclasses import asdict
 from pathlib import Path
 
 from tamp import belief as bq
+from tamp.bench.benchmarks import TEN_PIECE_FAULTS, ten_piece_specs
 from tamp.bench.episode_report import failures_section, stats_table, summarise
-from tamp.bench.episodes import EpisodeRecord, EpisodeSpec, default_encoding, evaluate
+from tamp.bench.episodes import EpisodeRecord, evaluate
 from tamp.bench.machine import machine_line
 from tamp.domain.params import Params
-from tamp.worlds.abstract import FaultConfig
 
 ROOT = Path(__file__).resolve().parents[1]
-PLANNERS = ("fast-downward", "tamp-htn")
-FAULTS = FaultConfig(wrong_answer_rate=0.05, pose_failures=True)
-
-
-def specs(episodes: int, timeout_s: float) -> list[EpisodeSpec]:
-    return [
-        EpisodeSpec(
-            pieces=10,
-            seed=seed,
-            planner=planner,
-            encoding=default_encoding(planner),
-            faults=FAULTS,
-            timeout_s=timeout_s,
-            experiment="ten pieces",
-        )
-        for planner in PLANNERS
-        for seed in range(episodes)
-    ]
 
 
 def render(records: Sequence[EpisodeRecord], wall: float, episodes: int) -> str:
@@ -56,7 +38,7 @@ def render(records: Sequence[EpisodeRecord], wall: float, episodes: int) -> str:
         "",
         f"`bench/evaluate_10pieces.py --episodes {episodes}`: {len(records)} episodes, "
         f"{wall:.0f} s wall time, seeds 0..{episodes - 1} (the same instances, tables and "
-        f"users for both planners). Faults: {FAULTS.label}; forced failures: thesis. "
+        f"users for both planners). Faults: {TEN_PIECE_FAULTS.label}; forced failures: thesis. "
         f"Machine: {machine_line()}.",
         "",
         stats_table(stats),
@@ -84,7 +66,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--out", type=Path, default=ROOT / "bench" / "results", help="results dir")
     args = ap.parse_args(argv)
     start = time.perf_counter()
-    records = evaluate(specs(args.episodes, args.timeout), args.jobs)
+    records = evaluate(ten_piece_specs(args.episodes, args.timeout), args.jobs)
     wall = time.perf_counter() - start
     args.out.mkdir(parents=True, exist_ok=True)
     rows = [{"spec": asdict(r.spec), "summary": asdict(r.summary)} for r in records]

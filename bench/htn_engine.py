@@ -15,18 +15,15 @@ from __future__ import annotations
 
 import argparse
 import statistics
+from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
+from tamp.bench.benchmarks import HTN_ENGINE_PLANNERS, htn_engine_suite
 from tamp.bench.experiment import run_suite
-from tamp.bench.suite import Point, Suite
+from tamp.bench.report import markdown_table, write_markdown
 from tamp.planners.results import Status
 
-PLANNERS = (
-    ("tamp-htn", "htn"),
-    ("aries-opt", "htn"),
-    ("fast-downward-opt", "classical"),
-    ("fast-downward", "classical"),
-)
 ROOT = Path(__file__).resolve().parents[1]
 RUNS = ROOT / "build" / "bench-htn-engine"
 
@@ -37,20 +34,6 @@ def _median(xs: list[float]) -> float | None:
 
 def _fmt(x: float | None, digits: int = 3) -> str:
     return "-" if x is None else f"{x:.{digits}f}"
-
-
-def suite(sizes: list[int], seeds: int, timeout: float) -> Suite:
-    """Each planner takes one encoding, so planners x encodings is exactly ``PLANNERS``."""
-    return Suite(
-        source="bench/htn_engine.py",
-        name="htn-engine",
-        description="the native HTN engine against the other optimal planners",
-        points=tuple(Point.generated(n, 100 + seed) for n in sizes for seed in range(seeds)),
-        planners=tuple(p for p, _ in PLANNERS),
-        encodings=("htn", "classical"),
-        timeout=timeout,
-        memory_mb=None,
-    )
 
 
 def main() -> int:
@@ -69,41 +52,41 @@ def main() -> int:
     )
     args = parser.parse_args()
     sizes = [int(s) for s in args.sizes.split(",")]
-    outcome = run_suite(suite(sizes, args.seeds, args.timeout), RUNS, args.jobs, args.resume)
+    outcome = run_suite(
+        htn_engine_suite(sizes, args.seeds, args.timeout), RUNS, args.jobs, args.resume
+    )
     if outcome.lost:
         print(f"{len(outcome.lost)} runs could not execute; run again to retry them")
         return 1
+    total = outcome.manifest.get("wall_time_s", outcome.wall_time_s)
+    lines = report(outcome.records, sizes, args.seeds, args.timeout, total)
+    print(write_markdown(args.output, lines), end="")
+    return 0
+
+
+def report(
+    records: Sequence[dict[str, Any]], sizes: list[int], seeds: int, timeout: float, total: float
+) -> list[str]:
     results: dict[tuple[int, str], list[tuple[float, float, float]]] = {}
     costs: dict[tuple[int, int], dict[str, float]] = {}
-    for r in outcome.records:
+    for r in records:
         n, planner = r["pieces"], r["planner"]
         results.setdefault((n, planner), [])
         if Status(r["status"]).has_plan and r["cost"] is not None:
             engine = r["engine_time_s"] if r["engine_time_s"] is not None else r["wall_time_s"]
             results[(n, planner)].append((engine, r["wall_time_s"], r["cost"]))
             costs.setdefault((n, r["seed"] - 100), {})[planner] = r["cost"]
-    total = outcome.manifest.get("wall_time_s", outcome.wall_time_s)
-    lines = [
-        "# Native HTN engine benchmark",
-        "",
-        f"One run, {args.seeds} seeds per size, timeout {args.timeout:.0f} s, "
-        f"total {total / 60:.1f} min. Medians over solved runs; engine = the engine's own "
-        "solve time, total = Instance to validated plan. Ratio = other / tamp-htn (total).",
-        "Regenerate: `python bench/htn_engine.py`.",
-        "",
-        "| pieces | planner | solved | engine s | total s | cost | ratio |",
-        "|---|---|---|---|---|---|---|",
-    ]
+    table = []
     for n in sizes:
         base = _median([t for _, t, _ in results.get((n, "tamp-htn"), [])])
-        for planner, _ in PLANNERS:
+        for planner, _ in HTN_ENGINE_PLANNERS:
             rs = results.get((n, planner), [])
             tot = _median([t for _, t, _ in rs])
             ratio = "-" if base is None or tot is None else f"{tot / base:.1f}x"
-            lines.append(
-                f"| {n} | {planner} | {len(rs)}/{args.seeds} | {_fmt(_median([e for e, _, _ in rs]))}"
-                f" | {_fmt(tot)} | {_fmt(_median([c for _, _, c in rs]), 2)} | {ratio} |"
-            )
+            table.append(
+                (str(n), planner, f"{len(rs)}/{seeds}", _fmt(_median([e for e, _, _ in rs])),
+                 _fmt(tot), _fmt(_median([c for _, _, c in rs]), 2), ratio)
+            )  # fmt: skip
     disagreements = [
         (key, c)
         for key, c in costs.items()
@@ -112,12 +95,21 @@ def main() -> int:
             abs(c[p] - c["tamp-htn"]) > 1e-3 for p in ("aries-opt", "fast-downward-opt") if p in c
         )
     ]
-    lines += ["", f"Optimal-cost disagreements with tamp-htn: {len(disagreements)}"]
-    lines += [f"- {key}: {c}" for key, c in disagreements]
-    args.output.parent.mkdir(parents=True, exist_ok=True)
-    args.output.write_text("\n".join(lines) + "\n")
-    print("\n".join(lines))
-    return 0
+    return [
+        "# Native HTN engine benchmark",
+        "",
+        f"One run, {seeds} seeds per size, timeout {timeout:.0f} s, "
+        f"total {total / 60:.1f} min. Medians over solved runs; engine = the engine's own "
+        "solve time, total = Instance to validated plan. Ratio = other / tamp-htn (total).",
+        "Regenerate: `python bench/htn_engine.py`.",
+        "",
+        *markdown_table(
+            ("pieces", "planner", "solved", "engine s", "total s", "cost", "ratio"), table
+        ),
+        "",
+        f"Optimal-cost disagreements with tamp-htn: {len(disagreements)}",
+        *(f"- {key}: {c}" for key, c in disagreements),
+    ]
 
 
 if __name__ == "__main__":

@@ -15,28 +15,14 @@ import argparse
 import platform
 from pathlib import Path
 
+from tamp.bench.benchmarks import planners_suite
 from tamp.bench.experiment import run_suite
-from tamp.bench.suite import Point, Suite
+from tamp.bench.report import markdown_table, write_markdown
+from tamp.bench.suite import Point
 from tamp.domain.examples import EXAMPLES
-from tamp.planners.registry import ENCODINGS, PLANNERS
 
 ROOT = Path(__file__).resolve().parents[1]
 RUNS = ROOT / "build" / "bench-planners"
-
-
-def suite(timeout: float) -> Suite:
-    """The five examples (``tamp.domain.examples``: generated with all defaults) as a suite."""
-    points = tuple(Point.generated(pieces, seed) for pieces, seed in EXAMPLES.values())
-    return Suite(
-        source="bench/planners.py",
-        name="planners",
-        description="every planner on the five shipped examples",
-        points=points,
-        planners=tuple(PLANNERS),
-        encodings=ENCODINGS,
-        timeout=timeout,
-        memory_mb=None,
-    )
 
 
 def main() -> int:
@@ -52,7 +38,7 @@ def main() -> int:
         help="report to write (default bench/results/planners.md)",
     )
     args = parser.parse_args()
-    outcome = run_suite(suite(args.timeout), RUNS, args.jobs, args.resume)
+    outcome = run_suite(planners_suite(args.timeout), RUNS, args.jobs, args.resume)
     if outcome.lost:
         print(f"{len(outcome.lost)} runs could not execute; run again to retry them")
         return 1
@@ -74,16 +60,12 @@ def main() -> int:
         "Pieces: " + ", ".join(f"{n} = {EXAMPLES[n][0]}" for n in names) + ".",
         "Regenerate: `python bench/planners.py`.",
         "",
-        "| planner | encoding | " + " | ".join(names) + " |",
-        "|---|---|" + "---|" * len(names),
+        *markdown_table(
+            ("planner", "encoding", *names),
+            [(p, e, *(cells.get(n, "") for n in names)) for (p, e), cells in rows.items()],
+        ),
     ]
-    for (planner, encoding), cells in rows.items():
-        lines.append(
-            f"| {planner} | {encoding} | " + " | ".join(cells.get(n, "") for n in names) + " |"
-        )
-    args.output.parent.mkdir(parents=True, exist_ok=True)
-    args.output.write_text("\n".join(lines) + "\n")
-    print("\n".join(lines))
+    print(write_markdown(args.output, lines), end="")
     return 0
 
 

@@ -107,7 +107,7 @@ class Settings:
 
 
 @dataclass(frozen=True)
-class Outcome:
+class ExperimentResult:
     """What an experiment left: all its records (old and new), in plan order."""
 
     records: tuple[dict[str, Any], ...]
@@ -136,9 +136,9 @@ def plan_runs(settings: Settings) -> Plan:
                 skipped.append((planner, encoding, f"takes only {takes}"))
     if not pairs:
         raise SuiteError(
-            settings.suite.source,
             "encodings",
             f"no chosen planner takes any of {', '.join(settings.encodings)}",
+            settings.suite.source,
         )
     jobs: list[Job] = []
     for point in settings.suite.points:
@@ -163,7 +163,7 @@ def _instance_text(point: Point, source: str) -> str:
     try:
         return dumps(loads(dumps(point.instance())))  # round trip: validated like a file
     except TampError as e:
-        raise SuiteError(source, "grid", f"instance {point.problem}: {e}") from None
+        raise SuiteError("grid", f"instance {point.problem}: {e}", source) from None
 
 
 # ----------------------------------------------------------------------------- one run
@@ -218,16 +218,16 @@ def prepare_outdir(settings: Settings) -> dict[str, Any]:
         check_writable(out, directory=True)
         out.mkdir(parents=True, exist_ok=True)
     except (OutputError, OSError) as e:
-        raise SuiteError(where, "--output", f"output directory is not writable: {e}") from None
+        raise SuiteError("--output", f"output directory is not writable: {e}", where) from None
     runs = out / RUNS_FILE
     manifest = out / MANIFEST_FILE
     if not settings.resume and any(out.iterdir()):
         if not settings.force:
             raise SuiteError(
-                where,
                 "--output",
                 "is not empty: pass --resume to go on with the experiment there, --force to "
                 "start over in it, or choose another -o",
+                where,
             )
         runs.unlink(missing_ok=True)
     if (
@@ -236,7 +236,7 @@ def prepare_outdir(settings: Settings) -> dict[str, Any]:
         and any(p.name != RUNS_FILE for p in out.iterdir())
     ):
         raise SuiteError(
-            where, "--resume", f"cannot resume: {out} holds files but no {MANIFEST_FILE}"
+            "--resume", f"cannot resume: {out} holds files but no {MANIFEST_FILE}", where
         )
     fresh = settings.manifest()
     if settings.resume and manifest.exists():
@@ -245,10 +245,10 @@ def prepare_outdir(settings: Settings) -> dict[str, Any]:
         for key, flag in (("timeout", "--timeout"), ("memory_mb", "--memory")):
             if old.get(key) != settings.manifest()[key]:
                 raise SuiteError(
-                    where,
                     flag,
                     f"--resume with {key} {settings.manifest()[key]} but the runs there used "
                     f"{old.get(key)}",
+                    where,
                 )
     _write_manifest(out, fresh)
     return fresh
@@ -259,9 +259,9 @@ def _read_manifest(path: Path) -> dict[str, Any]:
     try:
         old = load_json(path)
     except InputError as e:
-        raise SuiteError(str(path), "--resume", f"cannot resume: {e}") from None
+        raise SuiteError("--resume", f"cannot resume: {e}", str(path)) from None
     if not isinstance(old, dict) or "suite" not in old or "planners" not in old:
-        raise SuiteError(str(path), "--resume", "cannot resume: not a tamp compare experiment")
+        raise SuiteError("--resume", "cannot resume: not a tamp compare experiment", str(path))
     return old
 
 
@@ -269,7 +269,7 @@ def _write_manifest(out: Path, manifest: Mapping[str, Any]) -> None:
     write_atomic(out / MANIFEST_FILE, json.dumps(manifest, indent=2) + "\n")
 
 
-def run_suite(suite: Suite, outdir: Path, jobs: int = 1, resume: bool = False) -> Outcome:
+def run_suite(suite: Suite, outdir: Path, jobs: int = 1, resume: bool = False) -> ExperimentResult:
     """A benchmark script's suite through the harness: every planner and encoding the suite
     names, its own timeout, no memory cap; afresh (the run log under ``outdir`` removed)
     unless ``resume``, because a benchmark measures anew unless told to go on."""
@@ -282,7 +282,7 @@ def run_suite(suite: Suite, outdir: Path, jobs: int = 1, resume: bool = False) -
     return run_experiment(settings)
 
 
-def run_experiment(settings: Settings, plan: Plan | None = None) -> Outcome:
+def run_experiment(settings: Settings, plan: Plan | None = None) -> ExperimentResult:
     """Run what ``runs.jsonl`` lacks, appending each record as it finishes."""
     start = time.perf_counter()
     plan = plan or plan_runs(settings)
@@ -305,7 +305,7 @@ def run_experiment(settings: Settings, plan: Plan | None = None) -> Outcome:
     if todo:  # the experiment's wall time, summed over the calls that ran something
         manifest["wall_time_s"] = round(manifest.get("wall_time_s", 0.0) + wall, 1)
         _write_manifest(settings.outdir, manifest)
-    return Outcome(
+    return ExperimentResult(
         records=records,
         skipped=plan.skipped,
         ran=len(todo) - len(lost),

@@ -303,6 +303,14 @@ def spread(xs: Sequence[float], scale: float = 1.0, digits: int = 1) -> tuple[st
     return (f"{statistics.median(ys):.{digits}f}", f"{p90:.{digits}f}", f"{max(ys):.{digits}f}")
 
 
+def write_markdown(path: Path, lines: Sequence[str]) -> str:
+    """Write ``lines`` as the report at ``path`` (its folder made); returns the text."""
+    text = "\n".join(lines) + "\n"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(text)
+    return text
+
+
 def to_markdown(rep: Report) -> str:
     lines = [f"# {rep.title}", ""]
     lines += [f"- **{k}**: {v}" for k, v in rep.settings] + [""]

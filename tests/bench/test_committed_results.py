@@ -6,18 +6,16 @@ statuses, costs, counts. A failure here means the result is stale: rerun its scr
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import re
 import statistics
-import sys
 from dataclasses import replace
 from pathlib import Path
-from types import ModuleType
 from typing import Any
 
 import pytest
 
+from tamp.bench import benchmarks
 from tamp.bench.episode_report import stats_table, summarise
 from tamp.bench.episodes import evaluate, run_spec
 from tamp.bench.experiment import Settings, plan_runs, run_job
@@ -30,15 +28,6 @@ from tamp.planners.results import Status
 ROOT = Path(__file__).resolve().parents[2]
 RESULTS = ROOT / "bench" / "results"
 TIMES = ("planning s", "wall s")
-
-
-def _script(name: str) -> ModuleType:
-    spec = importlib.util.spec_from_file_location(f"bench_{name}", ROOT / "bench" / f"{name}.py")
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module  # dataclasses look their module up while defining
-    spec.loader.exec_module(module)
-    return module
 
 
 def _cells(table_line: str) -> list[str]:
@@ -67,12 +56,13 @@ def _untimed(row: dict[str, str]) -> dict[str, str]:
 def test_chapter6_row_reruns() -> None:
     text = (RESULTS / "chapter6.md").read_text()
     episodes = int(re.search(r"--episodes (\d+)", text).group(1))  # type: ignore[union-attr]
-    chapter6 = _script("chapter6")
     (setting,) = [
-        s for s in chapter6.settings("fast-downward", "tamp-htn")
+        s for s in benchmarks.chapter6_settings("fast-downward", "tamp-htn")
         if s.experiment == "1. one piece, b_min = 1"
     ]  # fmt: skip
-    specs = [s for s in chapter6.specs_of(setting, episodes, 60.0) if s.planner == "tamp-htn"]
+    specs = [
+        s for s in benchmarks.chapter6_specs(setting, episodes, 60.0) if s.planner == "tamp-htn"
+    ]
     table = stats_table(summarise(evaluate(specs, progress=False)), with_experiment=True)
     fresh = _row(table, setting.experiment, "tamp-htn (htn)")
     committed = _row(text, setting.experiment, "tamp-htn (htn)")
@@ -81,10 +71,9 @@ def test_chapter6_row_reruns() -> None:
 
 def test_ten_piece_evaluation_reruns_its_first_episode_per_planner() -> None:
     rows = [json.loads(x) for x in (RESULTS / "evaluate-10pieces.jsonl").read_text().splitlines()]
-    script = _script("evaluate_10pieces")
     # The Markdown table is the aggregate of the committed episodes.
     committed = (RESULTS / "evaluate-10pieces.md").read_text()
-    for planner in script.PLANNERS:
+    for planner in benchmarks.TEN_PIECE_PLANNERS:
         mine = [r["summary"] for r in rows if r["spec"]["planner"] == planner]
         row = _row(committed, next(r["spec"]["planner"] for r in rows if r["spec"]["planner"]
                                    == planner) + f" ({mine[0]['encoding']})")  # fmt: skip
@@ -93,8 +82,8 @@ def test_ten_piece_evaluation_reruns_its_first_episode_per_planner() -> None:
         assert row["mean cost (sd)"].startswith(f"{statistics.fmean(costs):.2f} (")
         assert row["questions"] == f"{statistics.fmean(s['questions'] for s in mine):.2f}"
     # One episode of each planner, rerun.
-    for planner in script.PLANNERS:
-        spec = next(s for s in script.specs(1, 60.0) if s.planner == planner)
+    for planner in benchmarks.TEN_PIECE_PLANNERS:
+        spec = next(s for s in benchmarks.ten_piece_specs(1, 60.0) if s.planner == planner)
         committed_summary = next(
             r["summary"] for r in rows if r["spec"]["planner"] == planner and r["spec"]["seed"] == 0
         )
@@ -116,7 +105,7 @@ def _rerun(suite: Suite, planner: str, encoding: Encoding) -> list[dict[str, Any
 
 def test_planners_table_cell_reruns() -> None:
     row = _row((RESULTS / "planners.md").read_text(), "fast-downward-opt", "classical")
-    suite = _script("planners").suite(60.0)
+    suite = benchmarks.planners_suite(60.0)
     first = suite.points[0]  # p01: the script's suite holds the shipped examples
     assert first.instance().replace(name="p01") == example("p01").replace(name="p01")
     (r,) = _rerun(replace(suite, points=(first,)), "fast-downward-opt", "classical")
@@ -127,7 +116,7 @@ def test_htn_engine_row_reruns() -> None:
     text = (RESULTS / "htn-engine.md").read_text()
     row = _row(text, "1", "tamp-htn")
     seeds = int(re.search(r"(\d+) seeds per size", text).group(1))  # type: ignore[union-attr]
-    suite = _script("htn_engine").suite([1], seeds, 20.0)
+    suite = benchmarks.htn_engine_suite([1], seeds, 20.0)
     assert [p.instance().S.tolist() for p in suite.points] == [
         generate(1, 100 + s).S.tolist() for s in range(seeds)
     ]  # size n, seed s -> generate(n, 100 + s)
@@ -139,7 +128,7 @@ def test_htn_engine_row_reruns() -> None:
 
 def test_aries_suite_row_reruns() -> None:
     row = _row((RESULTS / "aries-opt.md").read_text(), "gen-n1-s1000")
-    suite = _script("aries_suite").suite(1, 60.0)
+    suite = benchmarks.aries_suite(1, 60.0)
     assert suite.points[0].instance().S.tolist() == generate(1, 1000).S.tolist()
     (r,) = _rerun(suite, "fast-downward-opt", "classical")
     assert row["fd-opt cost"] == f"{r['cost']:.4f}"
