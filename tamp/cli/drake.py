@@ -44,6 +44,7 @@ def run_drake(args: argparse.Namespace) -> int:
     from tamp.bench.episodes import default_encoding
     from tamp.cli.calibrate import model_params
     from tamp.domain.params import Params
+    from tamp.executive.clock import ClockedWorld
     from tamp.executive.loop import ExecutiveConfig, Replanning, run_episode, solve_with
     from tamp.executive.timeline import format_summary, format_timeline
     from tamp.planners.results import PlanResult
@@ -89,7 +90,8 @@ def run_drake(args: argparse.Namespace) -> int:
                 bar.refresh()
                 return result
 
-            episode = run_episode(ProgressWorld(world, bar), executive, solve_counted)
+            clocked = ClockedWorld(ProgressWorld(world, bar), lambda: world.sim.time)
+            episode = run_episode(clocked, executive, solve_counted)
     wall = time.perf_counter() - start
     episode.write(log)
     if not args.quiet:

@@ -2,6 +2,12 @@
 
 Events hold typed values (domain actions, the planning instance); ``Episode.to_json``
 writes them as JSON, each action in its printed form, the instance as its JSON object.
+
+A ``BeliefEvent`` follows every plan and every action: the belief per blob at that
+moment, stamped with the world's simulated time where the world has a clock (a
+``clock()`` method returning seconds; see ``tamp.executive.clock``). These stamps map the log
+onto a recording's animation time: an action runs from the belief event before it to
+the one after it (the replay page, tamp/replay/, reads them).
 """
 
 from __future__ import annotations
@@ -10,12 +16,16 @@ import json
 from dataclasses import asdict, dataclass, field, fields
 from enum import StrEnum
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
+from tamp import belief as bq
 from tamp.domain.actions import Action
 from tamp.domain.instance import Instance
 from tamp.io import write_atomic
 from tamp.planners.results import plan_to_json
+
+if TYPE_CHECKING:
+    from tamp.belief.state import BeliefState
 
 
 class ReplanReason(StrEnum):
@@ -86,7 +96,71 @@ class EndEvent:
     kind: str = field(default="end", init=False)
 
 
-Event = PlanEvent | ActionEvent | ObservationEvent | OutcomeEvent | ReplanEvent | EndEvent
+@dataclass(frozen=True)
+class BlobBelief:
+    """One blob on the table or in the hand: its live similarity row (shapes of its
+    colour), the row of P(M), the normalised entropy eta and the shape the plan assumes."""
+
+    similarity: dict[str, float]
+    probability: dict[str, float]
+    eta: float
+    ml_shape: str
+    committed: bool
+
+
+@dataclass(frozen=True)
+class BeliefEvent:
+    """The belief after ``step`` actions (after a plan: the belief it was made from)."""
+
+    step: int
+    sim_time_s: float | None  # the world's clock; None for a world without one
+    eps_xyz: float
+    eps_rot: float
+    eps_max: float  # the largest eps_xyz a pick and eps_rot an insertion accept
+    threshold: float  # eta at or above it: ask before inserting (4.22)
+    holding: str | None
+    inserted: tuple[str, ...]
+    blobs: dict[str, BlobBelief]
+    kind: str = field(default="belief", init=False)
+
+
+Event = (
+    PlanEvent | ActionEvent | ObservationEvent | OutcomeEvent | ReplanEvent | BeliefEvent | EndEvent
+)
+
+
+def world_clock(world: object) -> float | None:
+    """The world's simulated time (its ``clock()``), or None where it keeps none."""
+    clock = getattr(world, "clock", None)
+    return float(clock()) if callable(clock) else None
+
+
+def belief_event(step: int, belief: BeliefState, world: object) -> BeliefEvent:
+    """The belief of ``belief`` per blob, stamped with ``world``'s clock."""
+    blobs: dict[str, BlobBelief] = {}
+    if not belief.done:
+        inst = belief.planning_instance
+        committed = {b for b, _ in belief.committed}
+        for blob in inst.blobs:
+            shapes = [s.id for s in inst.shapes if s.colour == blob.colour]
+            blobs[blob.id] = BlobBelief(
+                similarity={s: belief.s_value(blob.id, s) for s in shapes},
+                probability={s: belief.probability(blob.id, s) for s in shapes},
+                eta=belief.eta(blob.id),
+                ml_shape=belief.ml_shape(blob.id),
+                committed=blob.id in committed,
+            )
+    return BeliefEvent(
+        step=step,
+        sim_time_s=world_clock(world),
+        eps_xyz=belief.eps_xyz,
+        eps_rot=belief.eps_rot,
+        eps_max=belief.base.params.eps_max,
+        threshold=bq.decision_threshold(belief.base.params),
+        holding=belief.holding,
+        inserted=tuple(b for b, _ in belief.inserted),
+        blobs=blobs,
+    )
 
 
 @dataclass(frozen=True)
@@ -151,5 +225,9 @@ def event_json(event: Event) -> dict[str, Any]:
             value = str(value)
         elif isinstance(value, Instance):
             value = value.to_dict()
+        elif f.name == "blobs":
+            value = {b: asdict(v) for b, v in value.items()}
+        elif f.name == "inserted":
+            value = list(value)
         out[f.name] = value
     return out

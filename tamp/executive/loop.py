@@ -56,6 +56,7 @@ from tamp.executive.events import (
     PlanEvent,
     ReplanEvent,
     ReplanReason,
+    belief_event,
 )
 from tamp.planners.pomdp.config import DecisionBudget, PomcpConfig
 from tamp.planners.registry import get_planner
@@ -298,6 +299,7 @@ def _execute_plan(
 ) -> tuple[BeliefState, ReplanEvent | None]:
     """Execute a plan until it ends or something calls for a replan."""
     planned = belief  # the belief the plan was made from
+    t.events.append(belief_event(t.steps, belief, world))
     for action in plan:
         why = belief.check(action)
         if why is None and forced == "rise":
@@ -329,6 +331,7 @@ def _execute_plan(
                 return belief, ReplanEvent(
                     t.steps, ReplanReason.INCONSISTENT_ANSWER, f"answer ignored: {e}"
                 )
+        t.events.append(belief_event(t.steps, after, world))  # the replay's clock and panel
         belief = after
         if replan is not None:
             return belief, replan

@@ -1,48 +1,56 @@
-"""The episode as text: one readable line per event, and a summary."""
+"""The episode as text: one readable line per event, and a summary.
+
+The lines are made from each event's JSON form (``events.event_json``), the form the
+saved log holds, so the text timeline and the replay page (tamp/replay/), which reads a
+saved log, say the same thing in the same words.
+"""
 
 from __future__ import annotations
 
-from tamp.domain.actions import Insert, Pick, ReceiveFeedback
-from tamp.executive.events import (
-    ActionEvent,
-    Episode,
-    EpisodeSummary,
-    ObservationEvent,
-    OutcomeEvent,
-    PlanEvent,
-    ReplanEvent,
-)
+from typing import Any
+
+from tamp.executive.events import Episode, EpisodeSummary, event_json
+
+_DECISIVE = ("pick(", "receive_feedback(", "insert(")
+"""Actions whose outcome the timeline always prints: a grasp, an answer, a fit."""
 
 
 def format_timeline(episode: Episode) -> str:
     """The episode as one readable line per event."""
-    lines = []
-    for e in episode.events:
-        if isinstance(e, PlanEvent):
-            cost = "-" if e.cost is None else f"{e.cost:.3f}"
-            lines.append(
-                f"== plan {e.index} ({e.planner}, {e.encoding}): {e.status}, cost {cost}, "
-                f"{len(e.actions)} actions, {e.wall_time_s:.2f} s"
-                + (f": {e.message}" if e.message else "")
-            )
-        elif isinstance(e, ActionEvent):
-            lines.append(f"{e.step:4d}  {e.action!s:40s} cost {e.cost:8.3f}")
-        elif isinstance(e, ObservationEvent):
-            lines.append(f"        {_describe_observation(e)}")
-        elif isinstance(e, OutcomeEvent):
-            if e.surprise or isinstance(e.action, Pick | ReceiveFeedback | Insert):
-                mark = "!!" if e.surprise else "ok"
-                lines.append(f"        {mark} expected {e.expected}, got {e.actual}")
-        elif isinstance(e, ReplanEvent):
-            lines.append(f"   >> replan ({e.reason.value}): {e.detail}")
-        else:
-            lines.append(f"== end: {'success' if e.success else 'FAILURE'} ({e.reason})")
-    return "\n".join(lines)
+    lines = (event_line(event_json(e)) for e in episode.events)
+    return "\n".join(line for line in lines if line is not None)
 
 
-def _describe_observation(e: ObservationEvent) -> str:
-    v = e.values
-    if e.sensor == "table":
+def event_line(e: dict[str, Any]) -> str | None:
+    """One event (its JSON form) as a timeline line; None for events the text leaves out
+    (an outcome as planned of a move or a look, and the belief snapshots)."""
+    kind = e["kind"]
+    if kind == "plan":
+        cost = "-" if e["cost"] is None else f"{e['cost']:.3f}"
+        return (
+            f"== plan {e['index']} ({e['planner']}, {e['encoding']}): {e['status']}, cost "
+            f"{cost}, {len(e['actions'])} actions, {e['wall_time_s']:.2f} s"
+            + (f": {e['message']}" if e["message"] else "")
+        )
+    if kind == "action":
+        return f"{e['step']:4d}  {e['action']:40s} cost {e['cost']:8.3f}"
+    if kind == "observation":
+        return f"        {_describe_observation(e)}"
+    if kind == "outcome":
+        if e["surprise"] or str(e["action"]).startswith(_DECISIVE):
+            mark = "!!" if e["surprise"] else "ok"
+            return f"        {mark} expected {e['expected']}, got {e['actual']}"
+        return None
+    if kind == "replan":
+        return f"   >> replan ({e['reason']}): {e['detail']}"
+    if kind == "end":
+        return f"== end: {'success' if e['success'] else 'FAILURE'} ({e['reason']})"
+    return None  # "belief": the observations and outcomes above already say it
+
+
+def _describe_observation(e: dict[str, Any]) -> str:
+    v = e["values"]
+    if e["sensor"] == "table":
         return (
             f"table: k = {v['k']}, sigma = {v['sigma'] * 1000:.2f} mm, eps_xyz = {v['eps_xyz']:.3g}"
         )

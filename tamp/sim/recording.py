@@ -10,7 +10,8 @@ namespace of a ``createElementNS`` call (replaced by the equivalent ``createElem
 WebXR controller-profile CDN that three.js would fetch only in a VR session, the WebXR
 button's help link, and two links in comments and console messages. ``self_contained``
 removes all of them, so the file names no remote address at all; ``external_urls`` is the
-check (tests/sim/test_recording.py).
+check (tests/sim/test_replay.py). ``save`` also drops the animation's keyframes that change
+nothing (``tamp.sim.animation``): a ten-piece replay shrinks from 27 MB to about 8 MB.
 """
 
 from __future__ import annotations
@@ -33,6 +34,7 @@ from pydrake.systems.framework import DiagramBuilder
 
 from tamp.errors import TampError
 from tamp.io import write_atomic
+from tamp.sim.animation import compact_page
 
 PUBLISH_PERIOD = 1.0 / 30.0
 """s of simulated time between two published (and recorded) frames."""
@@ -103,6 +105,6 @@ class Recorder:
         eye: Any = np.array(REPLAY_CAMERA_EYE)
         target: Any = np.array(REPLAY_CAMERA_TARGET)
         self.meshcat.SetCameraPose(eye, target)
-        html = self_contained(self.meshcat.StaticHtml())
-        write_atomic(path, html)  # a 20 MB page: never left half-written
+        html = compact_page(self_contained(self.meshcat.StaticHtml()))
+        write_atomic(path, html)  # a large page: never left half-written
         return ReplayFile(path, len(html.encode()))
