@@ -27,12 +27,12 @@ from tamp.domain.instance import COLOURS, Blob, BlobTruth, Instance, ShapeRef, T
 from tamp.domain.noise_model import NoiseModel as CalibratedModel
 from tamp.domain.noise_model import apply
 from tamp.domain.params import DEFAULT_NOISE, Params
+from tamp.domain.precision import DECIMALS
 from tamp.domain.scene import MIN_SEPARATION, TABLE_REGION, TABLE_TOP_Z
 from tamp.domain.shapes import SHAPES, Shape, get_shape, shapes_of_colour
 from tamp.domain.similarity import noisy_similarity_row
 from tamp.errors import TampError
 
-_DECIMALS = 6
 NoiseModel = Literal["synthetic", "measured"]
 NOISE_MODELS: tuple[NoiseModel, ...] = ("synthetic", "measured")
 MEASURED_MODEL = "similarity_model.json"
@@ -134,11 +134,11 @@ def generate(
                 blob=b.id,
                 shape=s.id,
                 position=(
-                    round(float(x), _DECIMALS),
-                    round(float(y), _DECIMALS),
+                    round(float(x), DECIMALS),
+                    round(float(y), DECIMALS),
                     TABLE_TOP_Z,
                 ),
-                rotation_deg=round(float(rng.uniform(0.0, s.period_deg)), _DECIMALS),
+                rotation_deg=round(float(rng.uniform(0.0, s.period_deg)), DECIMALS),
             )
             for b, s, (x, y) in zip(blobs, blob_shapes, positions, strict=True)
         )
@@ -148,7 +148,7 @@ def generate(
         name=name or f"gen-n{pieces}-s{seed}{suffix}",
         blobs=blobs,
         shapes=shapes,
-        similarity=tuple(tuple(round(float(v), _DECIMALS) for v in row) for row in S),
+        similarity=tuple(tuple(round(float(v), DECIMALS) for v in row) for row in S),
         params=params or Params(),
         truth=truth,
     )
@@ -170,7 +170,7 @@ def _calibrated(inst: Instance, seed: int, model: CalibratedModel, name: str | N
         S[i, cols] = measured.row(get_shape(truth[b.id]), candidates, rng)
     return inst.replace(
         name=name or f"{inst.name}-calibrated",
-        similarity=tuple(tuple(round(float(v), _DECIMALS) for v in row) for row in S),
+        similarity=tuple(tuple(round(float(v), DECIMALS) for v in row) for row in S),
         params=apply(model, inst.params, [s.id for s in inst.shapes]),
     )
 

@@ -18,11 +18,10 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-import numpy.typing as npt
 
+from tamp.arrays import Array
 from tamp.motion.model import ArmModel
 
-Array = npt.NDArray[np.float64]
 Path = Callable[[Array], Array]
 """s values (N,) -> configurations (7, N)."""
 

@@ -15,16 +15,13 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-import numpy.typing as npt
 from pydrake.math import RotationMatrix
 from pydrake.multibody.inverse_kinematics import InverseKinematics
 from pydrake.multibody.tree import Frame
 from pydrake.solvers import SnoptSolver, SolverOptions
 
+from tamp.arrays import Array, vec
 from tamp.motion.model import ENV_MARGIN, JOINT_MARGIN, ArmModel
-from tamp.motion.station_geometry import vec
-
-Array = npt.NDArray[np.float64]
 
 POSITION_TOL = 1e-4
 """Metres: the frame's origin within this box of the goal point."""

@@ -17,18 +17,16 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import numpy.typing as npt
 
+from tamp.arrays import Array, vec
 from tamp.domain.shapes import PIECE_HEIGHT
 from tamp.motion import poses
 from tamp.motion.cache import PoseCache, cache_key
 from tamp.motion.ik import FrameGoal, IkSolver
 from tamp.motion.model import ArmModel
-from tamp.motion.station_geometry import StationGeometry, vec
+from tamp.motion.station_geometry import StationGeometry
 from tamp.motion.types import Arm, MotionState
 from tamp.sim import station as st
-
-Array = npt.NDArray[np.float64]
 
 RESTARTS = 16
 """Random initial guesses per cached pose (the most comfortable solution is kept)."""

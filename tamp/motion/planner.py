@@ -21,10 +21,10 @@ from pathlib import Path
 from types import TracebackType
 
 import numpy as np
-import numpy.typing as npt
 from pydrake.multibody.tree import BodyIndex
 from pydrake.trajectories import Trajectory
 
+from tamp.arrays import Array, vec
 from tamp.motion.cache import DEFAULT_CACHE_DIR
 from tamp.motion.collision import PathCheck
 from tamp.motion.goals import GoalResolver, Relax, bound_for
@@ -32,7 +32,7 @@ from tamp.motion.ik import IkSolver
 from tamp.motion.library import PoseLibrary
 from tamp.motion.model import INFLUENCE, PIECE_SLOTS, ArmModel
 from tamp.motion.retime import Retimed, RetimeError, retime
-from tamp.motion.station_geometry import StationGeometry, vec
+from tamp.motion.station_geometry import StationGeometry
 from tamp.motion.trajectory import PathSearch, stationary
 from tamp.motion.types import (
     Arm,
@@ -49,8 +49,6 @@ from tamp.motion.types import (
 )
 from tamp.sim import station as st
 from tamp.sim.scenario import Scenario
-
-Array = npt.NDArray[np.float64]
 
 DEFAULT_BUDGET_S = 5.0
 START_TOLERANCE = 0.002

@@ -15,14 +15,11 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-import numpy.typing as npt
 from pydrake.multibody.optimization import CalcGridPointsOptions, Toppra
 from pydrake.trajectories import PathParameterizedTrajectory, PiecewisePolynomial, Trajectory
 
+from tamp.arrays import Array, vec
 from tamp.motion.model import ArmModel
-from tamp.motion.station_geometry import vec
-
-Array = npt.NDArray[np.float64]
 
 CHECK_DT = 0.002
 """Seconds between the samples of the dense limit check."""

@@ -25,18 +25,15 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-import numpy.typing as npt
 from pydrake.math import BsplineBasis
 from pydrake.planning import KinematicTrajectoryOptimization
 from pydrake.solvers import SnoptSolver, SolverOptions
 from pydrake.trajectories import BsplineTrajectory, PiecewisePolynomial, Trajectory
 
+from tamp.arrays import Array, vec
 from tamp.motion.collision import PathCheck, check_path
 from tamp.motion.model import ENV_MARGIN, INFLUENCE, ArmModel
-from tamp.motion.station_geometry import vec
 from tamp.motion.types import Method
-
-Array = npt.NDArray[np.float64]
 
 CONTROL_POINTS = 8
 SPLINE_ORDER = 4

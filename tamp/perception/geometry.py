@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-Array = npt.NDArray[np.float64]
+from tamp.arrays import Array
 
 
 def transform(R: npt.ArrayLike, p: npt.ArrayLike) -> Array:

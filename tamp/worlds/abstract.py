@@ -53,11 +53,10 @@ from tamp.domain.actions import (
 from tamp.domain.instance import Instance
 from tamp.domain.observations import Outcome, TableObservation
 from tamp.domain.params import DEFAULT_NOISE
+from tamp.domain.precision import DECIMALS
 from tamp.domain.shapes import get_shape
 from tamp.domain.similarity import noisy_similarity_row
 from tamp.errors import TampError
-
-_DECIMALS = 6  # as tamp.domain.generate rounds similarities
 
 
 @dataclass(frozen=True)
@@ -214,7 +213,7 @@ class AbstractWorld:
         )
         row = np.clip(row * self._grasp_factor, 1e-3, 1.0)
         similarity = tuple(
-            (c.id, round(float(v), _DECIMALS)) for c, v in zip(candidates, row, strict=True)
+            (c.id, round(float(v), DECIMALS)) for c, v in zip(candidates, row, strict=True)
         )
         return Outcome(True, rotation_deg=rotation, similarity=similarity)
 
