@@ -4,6 +4,7 @@ tamp; no module or function in tamp over the size the style allows."""
 
 from __future__ import annotations
 
+import ast
 import tomllib
 from pathlib import Path
 
@@ -114,3 +115,64 @@ def test_the_process_primitives_import_no_other_tamp_module() -> None:
         c.get("source_modules") == ["tamp.processes"] and c["forbidden_modules"] == ["tamp.*"]
         for c in config["contracts"]
     )
+
+
+# ----------------------------------------------------------------------------- unit sizes
+
+MAX_MODULE_LINES = 600
+MAX_FUNCTION_LINES = 80
+# What is still over the limits, each with its owner and its size when listed: an entry may
+# not grow, and goes (this list only shrinks) once its unit is split; nothing else may be
+# over. Keep it in step with the code: a unit split is a line deleted here.
+OVERSIZED: dict[str, tuple[str, int]] = {
+    "tamp/worlds/drake.py": ("lead", 650),
+    "tamp/bench/suite.py:parse_suite": ("reliability", 90),
+    "tamp/cli/compare.py:configure_parser": ("reliability", 82),
+    "tamp/motion/show.py:show_motion": ("lead", 84),
+}
+
+
+def unit_sizes(root: Path, package: str = "tamp") -> dict[str, int]:
+    """Lines of every module (``path``) and of every function and method (``path:name``)
+    over the limits in ``root/package``, from its ``def`` to its last line."""
+    out: dict[str, int] = {}
+    for path in sorted((root / package).rglob("*.py")):
+        text = path.read_text()
+        name = path.relative_to(root).as_posix()
+        if len(text.splitlines()) > MAX_MODULE_LINES:
+            out[name] = len(text.splitlines())
+        for node in ast.walk(ast.parse(text)):
+            if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+                length = (node.end_lineno or node.lineno) - node.lineno + 1
+                if length > MAX_FUNCTION_LINES:
+                    out[f"{name}:{node.name}"] = max(length, out.get(f"{name}:{node.name}", 0))
+    return out
+
+
+def test_no_module_or_function_is_over_the_limits_but_the_listed_ones() -> None:
+    sizes = unit_sizes(REPO)
+    unlisted = {unit: n for unit, n in sizes.items() if unit not in OVERSIZED}
+    assert unlisted == {}, (
+        f"over {MAX_MODULE_LINES} lines a module, {MAX_FUNCTION_LINES} a function"
+    )
+    grown = {u: (n, OVERSIZED[u][1]) for u, n in sizes.items() if n > OVERSIZED.get(u, ("", n))[1]}
+    assert grown == {}, "listed units may not grow: (now, listed)"
+
+
+def test_the_list_of_oversized_units_only_shrinks() -> None:
+    # A unit split or within the limits leaves the list: its line goes.
+    sizes = unit_sizes(REPO)
+    stale = sorted(u for u in OVERSIZED if u not in sizes)
+    assert stale == [], "within the limits now: delete these entries from OVERSIZED"
+
+
+def test_an_oversized_unit_is_found(tmp_path: Path) -> None:
+    pkg = tmp_path / "tamp"
+    pkg.mkdir()
+    body = "".join(f"    x{i} = {i}\n" for i in range(MAX_FUNCTION_LINES))
+    (pkg / "big.py").write_text("def long():\n" + body + "\n" * MAX_MODULE_LINES)
+    (pkg / "small.py").write_text("def short():\n    return 1\n")
+    assert unit_sizes(tmp_path) == {
+        "tamp/big.py": 1 + MAX_FUNCTION_LINES + MAX_MODULE_LINES,
+        "tamp/big.py:long": MAX_FUNCTION_LINES + 1,
+    }
