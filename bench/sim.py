@@ -76,7 +76,7 @@ def mark(sim: SimStation) -> tuple[float, float, float]:
 
 
 def trial_row(seed: int | None, sim: SimStation, label: str, t: PickTrial) -> dict[str, Any]:
-    return {"seed": seed, "shape": sim.shape_of(label), **asdict(t), "success": t.success}
+    return {"seed": seed, "shape": sim.truth.shape_of(label), **asdict(t), "success": t.success}
 
 
 def picks(

@@ -358,7 +358,10 @@ class GoalResolver:
     @staticmethod
     def _held(piece: TablePiece, yaw: float | None) -> HeldPiece:
         assert yaw is not None
-        return HeldPiece(piece.label, piece.shape or "unknown", math.degrees(poses.wrap(yaw)))
+        return HeldPiece(
+            piece.label, piece.shape or "unknown", math.degrees(poses.wrap(yaw)),
+            (0.0, 0.0, poses.GRASP_RISE),
+        )  # fmt: skip
 
     def _shift(
         self, model: ArmModel, q0: Array, offset: Array, in_tcp: bool, deadline: float

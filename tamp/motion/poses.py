@@ -53,8 +53,13 @@ nearest that stays clear of a Kinect's near limit of depth; the piece spans abou
 pixels there."""
 PRE_GRASP_HEIGHT = 0.10
 LIFT_HEIGHT = 0.10
-GRASP_Z = TABLE_TOP_Z + PIECE_HEIGHT / 2 + st.PIECE_CLEARANCE
-"""Height of the TCP at a grasp: the piece's centroid."""
+GRASP_RISE = 0.010
+"""m: the TCP grasps this far above the piece's centroid, so 12 mm of the piece reach past the
+finger tips (which end 13 mm beyond the TCP) and can be pushed through a cavity's 6 to 12 mm
+wall before the fingers meet the ball; the pads still hold the piece's top 8 mm, the
+piece's centre of mass right under the middle of their grip."""
+GRASP_Z = TABLE_TOP_Z + PIECE_HEIGHT / 2 + st.PIECE_CLEARANCE + GRASP_RISE
+"""Height of the TCP at a grasp: GRASP_RISE above the piece's centroid."""
 INSERT_STANDOFF = 0.01
 """At INSERT the held piece's bottom face is this far outside the cavity's tangent point."""
 PRE_INSERT_DISTANCE = 0.08
@@ -87,7 +92,8 @@ def cache_constants() -> dict[str, Any]:
         "insertion": [st.INSERTION_POINT_W, st.INSERTION_NORMAL_W],
         "neutral": [st.NEUTRAL_PICKER, st.NEUTRAL_CATCHER, st.GRIPPER_OPEN],
         "joint_margin": JOINT_MARGIN,
-        "version": 1,
+        "cavities": {k: [list(R.ravel()), list(p)] for k, (R, p) in cavity_poses().items()},
+        "version": 2,
     }
 
 
@@ -306,4 +312,4 @@ def state_with_generic_held(state: MotionState) -> MotionState:
     """``state`` holding a piece (the bounding cylinder is the same for every shape)."""
     from dataclasses import replace
 
-    return replace(state, held=HeldPiece("held", "cross", 0.0))
+    return replace(state, held=HeldPiece("held", "cross", 0.0, (0.0, 0.0, GRASP_RISE)))

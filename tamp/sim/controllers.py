@@ -56,7 +56,7 @@ ARM_JOINTS = 7
 BANDWIDTH = 30.0
 """rad/s: the closed-loop natural frequency of every arm joint."""
 DAMPING_RATIO = 1.0
-MIN_STIFFNESS = 60.0
+MIN_STIFFNESS = 300.0
 """N m/rad: the least kp of a PD joint. Equal bandwidth alone leaves the wrist (a 0.01 kg m^2
 joint) at 9 N m/rad, which an unmodelled load of 0.1 N m bends by 10 mrad."""
 TCP_OFFSET = 0.115

@@ -52,16 +52,29 @@ SPHERE_RGBA = (0.93, 0.92, 0.86, 1.0)
 CAVITY_RGBA = (0.05, 0.05, 0.06, 1.0)
 CAVITY_POLAR_MAX_DEG = 110.0
 """Cavity centres lie on the cap within this angle of the far pole (the stub is at 180)."""
+COLLAR_RADIUS = 0.030
+"""m: each cavity's hole is cut through a flat collar of this radius (the ball cut by a plane
+``COLLAR_DEPTH`` inside its tangent point): a flat rim of few, large triangles, where a piece
+meets the ball as it does a plate. The cavities lie at least 47 degrees apart on the cap, so
+collars (22 degrees across) never meet; every hole fits in one (circumradius 28 mm)."""
+COLLAR_DEPTH = SPHERE_RADIUS - math.sqrt(SPHERE_RADIUS**2 - COLLAR_RADIUS**2)
+SHELL_INNER_RADIUS = 0.068
+"""m: the ball is a hollow shell: 6.2 mm thick at a hole's centre, 12 mm at its rim."""
+SHELL_SEGMENTS = 48
+"""Segments of the shell's geodesic spheres along a diameter (coarse: contact costs by the
+triangle, measured)."""
 DECAL_BELOW = 0.006
 DECAL_ABOVE = 0.001
 """A decal spans the tangent plane from DECAL_BELOW inside to DECAL_ABOVE outside, so its
 outer face shows a little above the curved surface from centre to rim."""
 FRICTION = 1.0
-PIECE_HYDROELASTIC_MODULUS = 1.0e7
+PIECE_HYDROELASTIC_MODULUS = 1.0e8
 """Pa: the pieces are compliant hydroelastic bodies (a stiff plastic, softened so that a
 4 ms step resolves the contact); the table top, the ball and the finger pads are rigid
 hydroelastic, so every contact a grasp depends on is a pressure patch with torsional
-friction, not a single point."""
+friction, not a single point. 1e8 rather than 1e7: a softer piece squeezes up to 1 mm
+through a cavity it does not fit (compliance acting as a chamfer); at 1e8 physical passage
+agrees with the outlines to about 0.1 mm (bench/results/insertion.md)."""
 PIECE_MARGIN = 1e-4
 """m: hydroelastic margin of the pieces: contact starts this far out, so a resting piece's
 patch does not switch on and off from one step to the next (chatter)."""
@@ -244,13 +257,6 @@ _MU_XML = (
 _RIGID_XML = (
     f"<drake:proximity_properties><drake:rigid_hydroelastic/>{_MU_XML}</drake:proximity_properties>"
 )
-BALL_RESOLUTION = 0.01
-"""m: edge length of the rigid ball's hydroelastic surface mesh."""
-_RIGID_BALL_XML = _RIGID_XML.replace(
-    "<drake:rigid_hydroelastic/>",
-    f"<drake:rigid_hydroelastic/><drake:mesh_resolution_hint>{BALL_RESOLUTION}"
-    "</drake:mesh_resolution_hint>",
-)
 _COMPLIANT_XML = (
     "<drake:proximity_properties><drake:compliant_hydroelastic/>"
     f"<drake:hydroelastic_margin>{PIECE_MARGIN:g}</drake:hydroelastic_margin>"
@@ -273,22 +279,11 @@ def piece_sdf(shape: Shape) -> str:
         f"</inertial>\n"
         f'      <visual name="visual"><geometry>{mesh}</geometry>'
         f"<material><diffuse>{_f((*shape.rgb, 1.0))}</diffuse></material></visual>\n"
-        f"      <!-- contact: the convex hull as a tetrahedral mesh (hull_tet_mesh) -->\n"
+        f"      <!-- contact: the true outline as a tetrahedral mesh (outline_tet_mesh) -->\n"
         f'      <collision name="collision"><geometry><mesh><uri>{shape.id}.vtk</uri>'
         f"</mesh></geometry>{_COMPLIANT_XML}</collision>\n"
         "    </link>\n  </model>\n</sdf>\n"
     )
-
-
-def convex_hull_ccw(polygon: Array) -> Array:
-    """The convex hull's vertices of an outline, counter-clockwise, without collinear ones."""
-    from shapely.geometry import MultiPoint
-
-    hull = MultiPoint([tuple(p) for p in polygon]).convex_hull.simplify(0.0)
-    pts = np.asarray(hull.exterior.coords)[:-1]
-    x, y = pts[:, 0], pts[:, 1]
-    area = 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
-    return pts if area > 0 else pts[::-1]
 
 
 @dataclass(frozen=True)
@@ -298,21 +293,27 @@ class TetMesh:
     """(M, 4), each with positive volume."""
 
 
-def hull_tet_mesh(polygon: Array, height: float) -> TetMesh:
-    """The contact mesh of a piece: the prism over the outline's convex hull, cut into
-    tetrahedra that all share the centroid, each bottom and top face fanned from its centre.
+def outline_tet_mesh(polygon: Array, height: float) -> TetMesh:
+    """The contact mesh of a piece: the prism over its true outline, cut into tetrahedra
+    that all share the centroid, each bottom and top face fanned from its centre.
 
-    Drake's compliant-hydroelastic pressure is zero on the surface and greatest at the one
-    interior vertex (the centroid). Fanning the faces from their centres makes a piece
-    resting on a face touch in one pressure polygon per hull edge (at least three), so it
-    sits still at a 4 ms step; Drake's own mesh of a convex shape fans the faces from a
-    vertex, which leaves the triangle and both trapezia standing on one or two contact
-    points, rocking.
+    Every outline of the kit is star-shaped about its area centroid (the stars and the cross
+    included), so the fan is valid; a test checks every tetrahedron's volume. The true
+    outline matters: the convex hull, as a contact mesh, jams the cross and the stars in
+    their own cavities. Drake's compliant-hydroelastic pressure is zero on the surface and
+    greatest at the one interior vertex (the centroid). Fanning the faces from their centres
+    makes a piece resting on a face touch in one pressure polygon per edge, so it sits still
+    at a 4 ms step; Drake's own mesh of a convex shape fans the faces from a vertex, which
+    leaves the triangle and both trapezia standing on one or two contact points, rocking.
     """
-    hull = convex_hull_ccw(polygon)
-    n, h = len(hull), height / 2
+    outline = _without_collinear(polygon)
+    n, h = len(outline), height / 2
+    for i in range(n):
+        a, b = outline[i], outline[(i + 1) % n]
+        if a[0] * b[1] - a[1] * b[0] <= 0.0:
+            raise ValueError("the outline is not star-shaped about its centroid")
     vertices = np.vstack(
-        [np.column_stack([hull, np.full(n, -h)]), np.column_stack([hull, np.full(n, h)]),
+        [np.column_stack([outline, np.full(n, -h)]), np.column_stack([outline, np.full(n, h)]),
          [[0.0, 0.0, -h], [0.0, 0.0, h], [0.0, 0.0, 0.0]]]
     )  # fmt: skip
     bottom, top, centre = 2 * n, 2 * n + 1, 2 * n + 2
@@ -327,6 +328,42 @@ def hull_tet_mesh(polygon: Array, height: float) -> TetMesh:
         volume = float(np.dot(np.cross(b - a, c - a), d - a))
         out.append(t if volume > 0 else (t[1], t[0], t[2], t[3]))
     return TetMesh(vertices, np.array(out, dtype=np.int64))
+
+
+def _without_collinear(polygon: Array) -> Array:
+    """The outline without vertices on a straight edge (they add only slivers)."""
+    keep = []
+    n = len(polygon)
+    for i in range(n):
+        a, b, c = polygon[i - 1], polygon[i], polygon[(i + 1) % n]
+        if abs((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])) > 1e-12:
+            keep.append(b)
+    return np.asarray(keep)
+
+
+def shell_mesh() -> TriMesh:
+    """The ball's contact (and visual) mesh in the sphere body frame: a hollow shell
+    (``SHELL_INNER_RADIUS`` inside ``SPHERE_RADIUS``), cut flat at each cavity's collar,
+    with each cavity's outline x CAVITY_SCALE cut through it along the cavity's normal.
+    One watertight, non-convex mesh, which Drake's rigid hydroelastic contact uses as given.
+    Built with manifold3d (robust booleans) rather than by hand: cutting ten polygons through
+    a curved shell is exactly what a hand-written mesher gets wrong at the seams."""
+    import manifold3d as mf
+
+    centre = sphere_centre()
+    ball = mf.Manifold.sphere(SPHERE_RADIUS, SHELL_SEGMENTS)
+    for _, (R, _p) in cavity_poses().items():
+        normal = R[:, 2]
+        ball = ball.trim_by_plane(tuple(-normal), -(SPHERE_RADIUS - COLLAR_DEPTH))
+    shell = ball - mf.Manifold.sphere(SHELL_INNER_RADIUS, SHELL_SEGMENTS)
+    for shape in SHAPES:
+        R, p = cavity_poses()[shape.id]
+        hole = mf.Manifold.extrude(mf.CrossSection([shape.polygon(CAVITY_SCALE)]), 0.1)
+        X = np.column_stack([R, p - centre - 0.08 * R[:, 2]])
+        shell = shell - hole.transform(X)
+    mesh = shell.to_mesh()
+    vertices = np.asarray(mesh.vert_properties, dtype=np.float64)[:, :3] + centre
+    return TriMesh(vertices, np.asarray(mesh.tri_verts, dtype=np.int64))
 
 
 def vtk_text(mesh: TetMesh, title: str) -> str:
@@ -369,7 +406,7 @@ def sphere_centre() -> Array:
 def cavity_poses() -> dict[str, tuple[Array, Array]]:
     """Shape id -> (R_SC, p_SC): each cavity frame on the ball's surface in the body frame."""
     return {
-        s.id: (cavity_rotation(nrm), sphere_centre() + SPHERE_RADIUS * nrm)
+        s.id: (cavity_rotation(nrm), sphere_centre() + (SPHERE_RADIUS - COLLAR_DEPTH) * nrm)
         for s, nrm in zip(SHAPES, cavity_normals(), strict=True)
     }
 
@@ -386,8 +423,7 @@ def sphere_sdf() -> str:
         f'      <visual name="stub"><pose>0 0 {STUB_LENGTH / 2} 0 0 0</pose><geometry><cylinder>'
         f"<radius>{STUB_RADIUS}</radius><length>{STUB_LENGTH}</length></cylinder></geometry>"
         "<material><diffuse>0.3 0.3 0.32 1</diffuse></material></visual>",
-        f'      <visual name="ball"><pose>{_f(c)} 0 0 0</pose><geometry><sphere>'
-        f"<radius>{SPHERE_RADIUS}</radius></sphere></geometry>"
+        '      <visual name="ball"><geometry><mesh><uri>sphere/shell.obj</uri></mesh></geometry>'
         f"<material><diffuse>{_f(SPHERE_RGBA)}</diffuse></material></visual>",
     ]
     for sid, (R, p) in cavity_poses().items():
@@ -398,12 +434,13 @@ def sphere_sdf() -> str:
             f"<material><diffuse>{_f(CAVITY_RGBA)}</diffuse></material></visual>"
         )
     lines += [
-        "      <!-- contact: the plain ball and stub; insertion is checked kinematically -->",
+        "      <!-- contact: the hollow shell with its ten holes (shell_mesh), rigid hydroelastic;",
+        "           a piece passes a cavity or jams by contact alone -->",
         f'      <collision name="stub"><pose>0 0 {STUB_LENGTH / 2} 0 0 0</pose><geometry>'
         f"<cylinder><radius>{STUB_RADIUS}</radius><length>{STUB_LENGTH}</length></cylinder>"
         "</geometry></collision>",
-        f'      <collision name="ball"><pose>{_f(c)} 0 0 0</pose><geometry><sphere>'
-        f"<radius>{SPHERE_RADIUS}</radius></sphere></geometry>{_RIGID_BALL_XML}</collision>",
+        '      <collision name="ball"><geometry><mesh><uri>sphere/shell.obj</uri></mesh>'
+        f"</geometry>{_RIGID_XML}</collision>",
         "    </link>",
         f'    <frame name="sphere_centre" attached_to="sphere"><pose>{_f(c)} 0 0 0</pose></frame>',
     ]
@@ -455,9 +492,10 @@ def generated_files() -> dict[str, str]:
         h = PIECE_HEIGHT / 2
         out[f"pieces/{s.id}.obj"] = obj_text(prism_mesh(s.polygon(), -h, h), f"piece {s.id}")
         out[f"pieces/{s.id}.sdf"] = piece_sdf(s)
-        out[f"pieces/{s.id}.vtk"] = vtk_text(hull_tet_mesh(s.polygon(), PIECE_HEIGHT), s.id)
+        out[f"pieces/{s.id}.vtk"] = vtk_text(outline_tet_mesh(s.polygon(), PIECE_HEIGHT), s.id)
         decal = prism_mesh(s.polygon(CAVITY_SCALE), -DECAL_BELOW, DECAL_ABOVE)
         out[f"sphere/cavity_{s.id}.obj"] = obj_text(decal, f"cavity decal {s.id}")
+    out["sphere/shell.obj"] = obj_text(shell_mesh(), "the ball: a hollow shell with ten holes")
     out["sphere.sdf"] = sphere_sdf()
     out["table.sdf"] = table_sdf()
     return out

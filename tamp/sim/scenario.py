@@ -11,9 +11,12 @@ whose ``truth`` places them), the camera and the Meshcat viewer::
     visualise: true
     meshcat: {host: localhost, port: 7000}
 
-``load_scenario`` validates everything before anything is built: an unknown key, a wrong
-type, an unknown shape, a piece off the table or overlapping another raises one
-``ScenarioError`` naming the key and the value.
+``load_scenario`` validates everything before anything is built: the file is read
+through ``tamp.io`` (a regular file, at most ``MAX_SCENARIO_BYTES``, strict UTF-8, YAML with
+no key twice and aliases bounded), and an unknown key, a wrong type, a value outside its
+range (``RANGES``, docs/inputs.md), an unknown shape, a piece off the table or overlapping
+another raises one ``ScenarioError`` (the one ``tamp.errors.InputError`` type) naming the
+file, the key and the value, before Drake sees any of it.
 """
 
 from __future__ import annotations
@@ -24,28 +27,35 @@ from dataclasses import MISSING, asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any, get_type_hints
 
-import yaml
 from shapely.geometry import Polygon
 
 from tamp.domain.instance import Instance
 from tamp.domain.scene import TABLE_TOP_Z, TABLE_X, TABLE_Y
 from tamp.domain.shapes import SHAPE_IDS, get_shape
-from tamp.errors import TampError
+from tamp.errors import InputError, ScenarioError, TampError
 from tamp.sim.models import MODELS_DIR
 
 DEFAULT_SCENARIO = MODELS_DIR / "scenarios" / "default.yaml"
 _NAME_RE = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
 
 
-class ScenarioError(TampError):
-    """A scenario is malformed; the message names the source, the key and the value."""
+MAX_SCENARIO_BYTES = 1024 * 1024
+"""A scenario is a few hundred bytes; an instance it names is read with its own bound."""
+MAX_NAME = 32
+MAX_HOST = 253
 
-    def __init__(self, key: str, message: str, source: str | None = None) -> None:
-        self.key = key
-        self.detail = message
-        self.source = source
-        where = f"{source}: " if source else ""
-        super().__init__(f"{where}scenario key '{key}': {message}")
+RANGES: dict[str, tuple[float, float, str]] = {
+    "time_step": (1e-4, 0.02, "s"),
+    "camera.width": (16, 2048, "px"),
+    "camera.height": (16, 2048, "px"),
+    "camera.fov": (0.1, 3.0, "rad"),
+    "camera.depth_min": (0.01, 1.0, "m"),
+    "camera.depth_max": (0.1, 20.0, "m"),
+    "meshcat.port": (1024, 65535, ""),
+    "yaw_deg": (-360.0, 360.0, "deg"),
+}
+"""Closed ranges of every number Drake is given (docs/inputs.md): a far plane at 1e308, a
+30000-pixel-wide camera or a 1 s time step are refused here, not inside Drake."""
 
 
 @dataclass(frozen=True)
@@ -106,28 +116,27 @@ class Scenario:
 
 def load_scenario(path_or_text: str | Path) -> Scenario:
     """A scenario from a YAML file (a Path, or a str naming an existing file) or YAML text."""
+    from tamp.io import load_yaml, parse_yaml
+
     source: str | None = None
     text = str(path_or_text)
     base = Path.cwd()
     looks_like_path = "\n" not in text and (
         Path(text).is_file() or text.endswith((".yaml", ".yml"))
     )
-    if isinstance(path_or_text, Path) or looks_like_path:
-        path = Path(path_or_text)
-        source = str(path)
-        try:
-            text = path.read_text()
-        except OSError as e:
-            raise ScenarioError("(file)", f"cannot read: {e.strerror}", source) from None
-        base = path.parent
     try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as e:
-        raise ScenarioError("(file)", f"not valid YAML: {e}", source) from None
+        if isinstance(path_or_text, Path) or looks_like_path:
+            path = Path(path_or_text)
+            source, base = str(path), path.parent
+            data = load_yaml(path, MAX_SCENARIO_BYTES)
+        else:
+            data = parse_yaml(text, "<text>")
+    except InputError as e:
+        raise ScenarioError("(file)", e.detail, source) from None
     if data is None:
         data = {}
     if not isinstance(data, dict):
-        raise ScenarioError("(top level)", f"expected a mapping, got {data!r}", source)
+        raise ScenarioError("(top level)", f"expected a mapping, got {_show(data)}", source)
     data = dict(data)
     if "instance" in data:
         if "pieces" in data:
@@ -136,9 +145,7 @@ def load_scenario(path_or_text: str | Path) -> Scenario:
     try:
         scenario: Scenario = _build(Scenario, data, "", source)
     except ScenarioError as e:
-        if e.source is None and source is not None:
-            raise ScenarioError(e.key, e.detail, source) from None
-        raise
+        raise e.at(source) if source is not None else e from None
     return scenario
 
 
@@ -158,7 +165,7 @@ def scenario_from_path(path: Path | None) -> Scenario:
         try:
             return scenario_from_instance(load(path))
         except ScenarioError as e:
-            raise ScenarioError(e.key, e.detail, str(path)) from None
+            raise e.at(str(path)) from None
     return load_scenario(path)
 
 
@@ -191,7 +198,7 @@ def _pieces_from_instance_file(value: Any, base: Path, source: str | None) -> An
 
     if not isinstance(value, str):
         raise ScenarioError(
-            "instance", f"expected a path to an instance JSON, got {value!r}", source
+            "instance", f"expected a path to an instance JSON, got {_show(value)}", source
         )
     path = Path(value) if Path(value).is_absolute() else base / value
     try:
@@ -199,14 +206,14 @@ def _pieces_from_instance_file(value: Any, base: Path, source: str | None) -> An
     except TampError as e:
         raise ScenarioError("instance", str(e), source) from None
     if instance.truth is None:
-        raise ScenarioError("instance", f"{value!r} has no 'truth' to place", source)
+        raise ScenarioError("instance", f"{_show(value)} has no 'truth' to place", source)
     return [asdict(p) for p in _pieces_from_instance(instance, source)]
 
 
 def _build(cls: type, data: Any, key: str, source: str | None) -> Any:
     """Construct dataclass ``cls`` from plain YAML data, checking keys and types."""
     if not isinstance(data, dict):
-        raise ScenarioError(key or "(top level)", f"expected a mapping, got {data!r}", source)
+        raise ScenarioError(key or "(top level)", f"expected a mapping, got {_show(data)}", source)
     hints = get_type_hints(cls)
     names = [f.name for f in fields(cls)]
     unknown = [k for k in data if k not in names]
@@ -227,7 +234,7 @@ def _build(cls: type, data: Any, key: str, source: str | None) -> Any:
 def _value(hint: Any, v: Any, key: str, source: str | None) -> Any:
     if hint == tuple[PiecePose, ...]:
         if not isinstance(v, list):
-            raise ScenarioError(key, f"expected a list of pieces, got {v!r}", source)
+            raise ScenarioError(key, f"expected a list of pieces, got {_show(v)}", source)
         return tuple(_build(PiecePose, p, f"{key}[{i}]", source) for i, p in enumerate(v))
     if hint in (CameraParams, MeshcatConfig):
         return _build(hint, v, key, source)
@@ -238,30 +245,48 @@ def _value(hint: Any, v: Any, key: str, source: str | None) -> Any:
         ok = isinstance(v, bool)
     elif want in (int, str):
         ok = isinstance(v, want) and not isinstance(v, bool)
-    else:  # float: any finite number, but not a bool
-        ok = isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
+    else:  # float: any finite number, but not a bool (an integer past a float's range)
+        ok = isinstance(v, int | float) and not isinstance(v, bool) and _finite(v)
     if not ok:
         kind = {bool: "true or false", int: "an integer", str: "a string"}.get(want, "a number")
-        raise ScenarioError(key, f"expected {kind}, got {v!r}", source)
+        raise ScenarioError(key, f"expected {kind}, got {_show(v)}", source)
     return float(v) if want is float else v
+
+
+def _finite(v: float) -> bool:
+    try:
+        return math.isfinite(float(v))
+    except OverflowError:
+        return False
+
+
+def _show(v: Any) -> str:
+    text = repr(v)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _in_range(key: str, value: float, source: str | None, name: str | None = None) -> None:
+    lo, hi, unit = RANGES[key]
+    if not lo <= value <= hi:
+        raise ScenarioError(
+            name or key,
+            f"must lie in [{lo:g}, {hi:g}] {unit}, got {_show(value)}".replace(" ,", ","),
+            source,
+        )
 
 
 def _validate(s: Scenario, source: str | None) -> None:
     if not s.time_step > 0:
         raise ScenarioError("time_step", f"must be positive, got {s.time_step!r}", source)
+    _in_range("time_step", s.time_step, source)
     cam = s.camera
-    for k in ("width", "height"):
-        if getattr(cam, k) < 1:
-            raise ScenarioError(f"camera.{k}", f"must be >= 1, got {getattr(cam, k)}", source)
-    if not 0.0 < cam.fov < math.pi:
-        raise ScenarioError("camera.fov", f"must lie in (0, pi) rad, got {cam.fov}", source)
-    if not 0.0 < cam.depth_min < cam.depth_max:
+    for k in ("width", "height", "fov", "depth_min", "depth_max"):
+        _in_range(f"camera.{k}", getattr(cam, k), source)
+    if not cam.depth_min < cam.depth_max:
         raise ScenarioError(
-            "camera.depth_min", f"need 0 < depth_min < depth_max, got {cam.depth_min}", source
+            "camera.depth_min", f"need depth_min < depth_max, got {cam.depth_min}", source
         )
-    port = s.meshcat.port
-    if port is not None and not 1 <= port <= 65535:
-        raise ScenarioError("meshcat.port", f"must lie in 1..65535, got {port}", source)
+    _validate_meshcat(s.meshcat, source)
     seen: dict[str, int] = {}
     labels: dict[str, int] = {}
     for i, p in enumerate(s.pieces):
@@ -284,13 +309,35 @@ def _validate(s: Scenario, source: str | None) -> None:
                 )
 
 
+def _validate_meshcat(m: MeshcatConfig, source: str | None) -> None:
+    if m.port is not None:
+        if not 1 <= m.port <= 65535:
+            raise ScenarioError("meshcat.port", f"must lie in 1..65535, got {m.port}", source)
+        _in_range("meshcat.port", m.port, source)  # Drake's Meshcat takes no privileged port
+    host = m.host
+    if not host or len(host) > MAX_HOST or not host.isprintable() or " " in host:
+        raise ScenarioError("meshcat.host", f"not a host name: {_show(host)}", source)
+
+
 def _validate_piece(p: PiecePose, key: str, source: str | None) -> None:
     if p.shape not in SHAPE_IDS:
         raise ScenarioError(
-            f"{key}.shape", f"unknown shape {p.shape!r} (known: {', '.join(SHAPE_IDS)})", source
+            f"{key}.shape",
+            f"unknown shape {_show(p.shape)} (known: {', '.join(SHAPE_IDS)})",
+            source,
         )
-    if p.name is not None and not _NAME_RE.match(p.name):
-        raise ScenarioError(f"{key}.name", f"{p.name!r} is not a plain identifier", source)
+    if p.name is not None:
+        if len(p.name) > MAX_NAME or not _NAME_RE.match(p.name):
+            why = f"is not a plain identifier of at most {MAX_NAME} characters"
+            raise ScenarioError(f"{key}.name", f"{_show(p.name)} {why}", source)
+        if p.name in SHAPE_IDS and p.name != p.shape:
+            raise ScenarioError(
+                f"{key}.name", f"{p.name!r} names another shape (the {p.shape} is not one)", source
+            )
+    _in_range("yaw_deg", p.yaw_deg, source, f"{key}.yaw_deg")
+    for axis in ("x", "y"):
+        if not _finite(getattr(p, axis)):
+            raise ScenarioError(f"{key}.{axis}", f"must be finite, got {getattr(p, axis)}", source)
     minx, miny, maxx, maxy = p.outline().bounds
     for axis, lo, hi, (a, b) in (("x", minx, maxx, TABLE_X), ("y", miny, maxy, TABLE_Y)):
         if lo < a or hi > b:

@@ -1,5 +1,7 @@
 """Scripted picks for the simulator's own tests and benchmark: top-down grasp postures by
-Drake's InverseKinematics and straight joint-space moves. No collision avoidance and no
+Drake's InverseKinematics and straight joint-space moves. They grasp where the simulator's
+truth (``SimStation.truth``) puts the piece: scaffolding to exercise the physics, never
+used by the Drake world. No collision avoidance and no
 retiming: an episode's motions come from ``tamp.motion``; these only exercise the physics.
 
 A top-down grasp puts the TCP (0.115 beyond the tool plate) at the piece's centroid, its z
@@ -180,8 +182,8 @@ def pick_and_carry(sim: Any, ik: PickerIK, label: str) -> PickTrial:
     """Grasp ``label`` top-down where it lies, lift it, swing it away and back, put it down
     and open the gripper (``sim`` is a ``tamp.sim.simulation.SimStation``)."""
     t0 = sim.time
-    X = sim.piece_pose(label)
-    yaw = grasp_yaw(sim.shape_of(label), float(RollPitchYaw(X.rotation()).vector()[2]))
+    X = sim.truth.piece_pose(label)
+    yaw = grasp_yaw(sim.truth.shape_of(label), float(RollPitchYaw(X.rotation()).vector()[2]))
     x, y = X.translation()[:2]
     q_start = sim.arm_positions(st.PICKER)
     q_pre = ik.solve(top_down(x, y, GRASP_Z + PRE_GRASP_HEIGHT, yaw), q_start)
@@ -198,24 +200,28 @@ def pick_and_carry(sim: Any, ik: PickerIK, label: str) -> PickTrial:
 
     go(q_pre)
     go(q_grasp, 1.0)
-    grip = sim.close_gripper()
-    X_TP0 = sim.tcp_pose().inverse().multiply(sim.piece_pose(label))
+    sim.close_gripper()
+    held = sim.truth.held_piece()
+    X_TP0 = sim.tcp_pose().inverse().multiply(sim.truth.piece_pose(label))
     go(q_lift, 1.2)
     go(q_carry, 1.2)
-    X_TP1 = sim.tcp_pose().inverse().multiply(sim.piece_pose(label))
-    lifted = sim.piece_pose(label).translation()[2] > GRASP_Z + LIFT_HEIGHT / 2
+    X_TP1 = sim.tcp_pose().inverse().multiply(sim.truth.piece_pose(label))
+    lifted = sim.truth.piece_pose(label).translation()[2] > GRASP_Z + LIFT_HEIGHT / 2
     # Back over its place and down to just above the table, so the scene stays tidy for
     # the next trial; then let go: the piece must fall out of the open hand.
     go(q_lift, 1.2)
     go(q_release, 1.0)
     sim.open_gripper(duration=1.0)
     go(q_pre, 1.0)
-    dropped = sim.held_piece() is None and sim.piece_pose(label).translation()[2] < GRASP_Z + 0.005
+    dropped = (
+        sim.truth.held_piece() is None
+        and sim.truth.piece_pose(label).translation()[2] < GRASP_Z + 0.005
+    )
     turn = X_TP0.rotation().inverse().multiply(X_TP1.rotation()).ToAngleAxis().angle()
     go(q_start, settle=0.1)
     return PickTrial(
         label=label,
-        held_after_close=grip.held,
+        held_after_close=held,
         lifted=bool(lifted),
         slip=float(np.linalg.norm(X_TP1.translation() - X_TP0.translation())),
         turn_deg=math.degrees(turn),

@@ -3,8 +3,10 @@ the camera, and a Meshcat replay of everything that happened.
 
 The world's truth is this simulator's state: the Drake world asks it to follow the motion
 layer's trajectories (``follow``), to close and open the gripper, to render the camera, and
-reads back only what a robot could measure (tracking errors, the finger opening, which piece
-the pads touch) plus, for judging insertions and for tests, the true piece poses.
+reads back only what a robot measures: joint positions and efforts, the finger opening, the
+camera's images, and poses computed from the joint encoders (the TCP, the cavities). The
+truth (true piece poses and shapes, which body touches which) is behind one seam,
+``SimStation.truth`` (``tamp.sim.truth``), for the simulated user, recording and metrics.
 
 Physics (measured in bench/results/sim.md): a discrete MultibodyPlant at the scenario's
 ``time_step`` (4 ms by default) with Drake's SAP solver in its "lagged" approximation and
@@ -13,17 +15,20 @@ finger pads. Arms: ``tamp.sim.controllers``; fingers: ``tamp.sim.gripper``; stil
 sleep (``tamp.sim.sleeping``). A grasp is real: the pads squeeze the piece and friction
 alone carries it.
 
-An inserted piece leaves the scene: ``remove_piece`` parks it ``PARK_DEPTH`` below the
-floor (beyond the camera's clipping range, out of Meshcat's view), locks its joint and
-filters all its collisions; ``set_piece_pose`` puts any piece anywhere (fault injection: a
-dropped piece) and wakes it.
+The ball is a hollow shell with ten through-holes (``tamp.sim.models.shell_mesh``): a piece
+passes a cavity or jams by contact alone. Once a piece has physically fallen inside the ball
+(its centroid deeper than ``INSIDE_DEPTH`` below the shell's inner surface, a check of its
+state every ``CHECK_PERIOD``), the station parks it: ``PARK_DEPTH`` below the floor (beyond
+the camera's clipping range, out of Meshcat's view), its joint locked and its collisions
+filtered, so ten pieces do not ride awake in a moving ball. The arm controllers compensate a
+payload the caller sets (``set_payload``: the world's own grasp state).
 """
 
 from __future__ import annotations
 
 import math
 import time
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -38,17 +43,17 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.trajectories import Trajectory
 
-from tamp.domain.shapes import PIECE_MASS
 from tamp.errors import TampError
 from tamp.sim import station as st
 from tamp.sim.controllers import ArmController, ArmModel, Control, Reference, arm_gains, vec
 from tamp.sim.controllers import set_pd_gains as set_arm_gains
 from tamp.sim.gripper import CLOSED, ContactWatch, GripperController, set_finger_gains
-from tamp.sim.insertion import Insertion, judge
+from tamp.sim.models import SHELL_INNER_RADIUS
 from tamp.sim.recording import PUBLISH_PERIOD, Recorder, ReplayFile
 from tamp.sim.render import CameraImages
 from tamp.sim.scenario import Scenario
 from tamp.sim.sleeping import CHECK_PERIOD, PieceSleeper
+from tamp.sim.truth import GroundTruth
 
 ARMS = (st.PICKER, st.CATCHER)
 SETTLE = 0.1
@@ -60,6 +65,13 @@ OPEN_TIME = 0.6
 """s the gripper is given to close (squeeze) or open before the next command."""
 PARK_DEPTH = 20.0
 """m below the floor where removed pieces are parked (one per 0.1 m along x)."""
+INSIDE_DEPTH = 0.01
+"""m: a piece whose centroid is this far inside the shell's inner surface is in the ball."""
+
+
+Guard = Callable[[np.ndarray, float], "np.ndarray | None"]
+"""A guarded move's check (``SimStation.follow``): measured joints and seconds since the
+start -> None to go on, or the joints to hold from now on."""
 
 
 @dataclass(frozen=True)
@@ -97,8 +109,6 @@ class Tracking:
 class GripResult:
     opening: float
     """m: mean finger position (distance of a pad from the centre line)."""
-    held: str | None
-    """The piece both pads touch, if any."""
 
 
 @dataclass
@@ -206,6 +216,13 @@ class SimStation:
         )
         robots = [station.picker, station.picker_gripper, station.catcher, station.catcher_sphere]
         self._sleeper = PieceSleeper(plant, station.scene_graph, pieces, robots)
+        self._truth = GroundTruth(
+            plant, self._plant_context, pieces, shapes, self._contacts,
+            self._place, lambda: self._sleeper.asleep, lambda: self.parked,
+        )  # fmt: skip
+        self._payload = 0.0
+        self._gains = gains
+        self._parked: set[str] = set()
         self.stats = SimStats()
         self.simulator.Initialize()
         if cfg.sleep:
@@ -236,12 +253,29 @@ class SimStation:
     def pieces(self) -> tuple[str, ...]:
         return tuple(self._parts.pieces)
 
-    def shape_of(self, label: str) -> str:
-        self._body(label)
-        return self._parts.shapes[label]
+    @property
+    def truth(self) -> GroundTruth:
+        """The simulator's ground truth (``tamp.sim.truth``): for the simulated user,
+        recording and metrics only, never for a decision."""
+        return self._truth
+
+    @property
+    def parked(self) -> frozenset[str]:
+        """Pieces the station has taken out of the scene (fallen into the ball)."""
+        return frozenset(self._parked)
 
     def arm_positions(self, arm: str) -> np.ndarray:
         return np.asarray(self.plant.GetPositions(self._plant_context, self._arm(arm))).copy()
+
+    def arm_stiffness(self, arm: str) -> np.ndarray:
+        """The joint servo's spring constants (N m/rad per joint): the robot's own gains."""
+        return np.asarray(self._gains[self._arm_name(arm)].kp, dtype=float)
+
+    def arm_efforts(self, arm: str) -> np.ndarray:
+        """The joint torques the arm's actuators apply now (N m), as the WAM's motor
+        currents report them."""
+        port = self.plant.get_net_actuation_output_port(self._arm(arm))
+        return np.asarray(port.Eval(self._plant_context)).copy()
 
     def gripper_opening(self) -> float:
         return self._gripper.opening(self._plant_context)
@@ -250,24 +284,16 @@ class SimStation:
         frame = self.plant.GetFrameByName("gripper_tcp", self._parts.instances[st.PICKER_GRIPPER])
         return frame.CalcPoseInWorld(self._plant_context)
 
-    def piece_pose(self, label: str) -> RigidTransform:
-        return self._body(label).EvalPoseInWorld(self._plant_context)
-
-    def piece_poses(self) -> dict[str, RigidTransform]:
-        return {label: self.piece_pose(label) for label in self._parts.pieces}
-
     def cavity_pose(self, shape: str) -> RigidTransform:
-        """X_WC of cavity ``shape`` on the sphere the catcher holds."""
+        """X_WC of cavity ``shape`` on the sphere the catcher holds (from the catcher's
+        joint encoders and its model, as a robot computes it)."""
         frame = self.plant.GetFrameByName(f"cavity_{shape}", self.station.catcher_sphere)
         return frame.CalcPoseInWorld(self._plant_context)
 
-    def held_piece(self) -> str | None:
-        """The piece both finger pads touch (by contact), or None."""
-        results: Any = self.plant.get_contact_results_output_port().Eval(self._plant_context)
-        return self._contacts.held(results)
-
-    def asleep(self) -> frozenset[str]:
-        return self._sleeper.asleep
+    def set_payload(self, mass: float) -> None:
+        """The mass the picker's controller compensates from its next command on: the
+        caller's grasp state (what it believes it holds), not the simulator's."""
+        self._payload = float(mass)
 
     # --- acting -----------------------------------------------------------------------------
 
@@ -275,9 +301,18 @@ class SimStation:
         """Run the simulation for ``duration`` s with the current commands."""
         self._run_until(self.time + duration, None)
 
-    def follow(self, arm: str, trajectory: Trajectory, settle: float | None = None) -> Tracking:
+    def follow(
+        self,
+        arm: str,
+        trajectory: Trajectory,
+        settle: float | None = None,
+        until: Guard | None = None,
+    ) -> Tracking:
         """Track ``trajectory`` (7 rows, any Drake Trajectory) with ``arm`` from now until it
-        ends plus ``settle`` s; the arm then holds its last point."""
+        ends plus ``settle`` s; the arm then holds its last point. ``until`` (a guarded move)
+        is asked after every CHECK_PERIOD with the arm's measured joints and the time since
+        the start; when it returns joints, the arm holds those from then on and the move
+        ends (after ``settle``)."""
         controller = self._parts.controllers[self._arm_name(arm)]
         q_now = self.arm_positions(arm)
         start = np.asarray(trajectory.value(trajectory.start_time()))[:, 0]
@@ -288,12 +323,12 @@ class SimStation:
                 f"(tolerance {START_TOLERANCE} rad)"
             )
         if arm == st.PICKER:
-            controller.model.set_payload(PIECE_MASS if self.held_piece() is not None else 0.0)
+            controller.model.set_payload(self._payload)
         reference = Reference.sample(trajectory, controller.model, self.time)
         controller.command(reference)
         settle = self.config.settle if settle is None else settle
         wall0, sim0 = self.stats.wall_time, self.time
-        errors = self._run_until(reference.end_time + settle, (arm, reference))
+        errors = self._run_until(reference.end_time + settle, (arm, reference), until, settle)
         err = np.asarray(errors) if errors else np.zeros(1)
         return Tracking(
             arm=arm,
@@ -309,50 +344,49 @@ class SimStation:
         """Hold the arm where it is."""
         controller = self._parts.controllers[self._arm_name(arm)]
         if arm == st.PICKER:
-            controller.model.set_payload(PIECE_MASS if self.held_piece() is not None else 0.0)
+            controller.model.set_payload(self._payload)
         controller.command(Reference.hold(self.arm_positions(arm), controller.model, self.time))
 
     def close_gripper(self, duration: float = CLOSE_TIME) -> GripResult:
         """Close the fingers (speed and force limited, tamp.sim.gripper); wait ``duration``."""
         self._gripper.command(self.context, CLOSED)
         self.advance(duration)
-        return GripResult(self.gripper_opening(), self.held_piece())
+        return GripResult(self.gripper_opening())
 
     def open_gripper(
         self, opening: float = st.GRIPPER_OPEN[0], duration: float = OPEN_TIME
     ) -> GripResult:
         self._gripper.command(self.context, opening)
         self.advance(duration)
-        return GripResult(self.gripper_opening(), self.held_piece())
+        return GripResult(self.gripper_opening())
 
     def remove_piece(self, label: str) -> None:
         """The piece leaves the scene (module docstring)."""
         index = list(self._parts.pieces).index(label) if label in self._parts.pieces else -1
         park = RigidTransform(vec([0.1 * index, 0.0, -PARK_DEPTH]))
-        self.set_piece_pose(label, park)
+        self._place(label, park)
         self._sleeper.remove(self.context, label)
+        self._parked.add(label)
 
-    def set_piece_pose(self, label: str, X_WP: RigidTransform) -> None:
+    def _place(self, label: str, X_WP: RigidTransform) -> None:
         """Put a piece at X_WP at rest (awake, back in the scene if it had been removed)."""
         body = self._body(label)
         self._sleeper.restore(self.context, label)
+        self._parked.discard(label)
         self.plant.SetFreeBodyPose(self._plant_context, body, X_WP)
         self.plant.SetFreeBodySpatialVelocity(self._plant_context, body, _zero_velocity())
 
-    def release_into(self, cavity: str, accept_other_shapes: bool = False) -> Insertion:
-        """Judge the held piece against cavity ``cavity`` (tamp.sim.insertion) and open the
-        gripper: a piece that fits goes into the sphere (removed); one that does not falls."""
-        label = self.held_piece()
-        if label is None:
-            raise TampError(f"nothing is held to release into cavity {cavity!r}")
-        verdict = judge(
-            self._parts.shapes[label], self.piece_pose(label), cavity, self.cavity_pose(cavity),
-            accept_other_shapes=accept_other_shapes,
-        )  # fmt: skip
-        if verdict.fits:
-            self.remove_piece(label)
-        self.open_gripper()
-        return verdict
+    def _park_fallen_in(self) -> None:
+        """Park every awake piece that has fallen inside the ball (module docstring)."""
+        centre = self.plant.GetFrameByName("sphere_centre", self.station.catcher_sphere)
+        p_centre = np.asarray(centre.CalcPoseInWorld(self._plant_context).translation())
+        asleep = self._sleeper.asleep
+        for label, body in self._parts.pieces.items():
+            if label in asleep or label in self._parked:
+                continue
+            p = np.asarray(body.EvalPoseInWorld(self._plant_context).translation())
+            if np.linalg.norm(p - p_centre) < SHELL_INNER_RADIUS - INSIDE_DEPTH:
+                self.remove_piece(label)
 
     # --- rendering and recording --------------------------------------------------------------
 
@@ -408,10 +442,18 @@ class SimStation:
             known = ", ".join(self._parts.pieces) or "none"
             raise TampError(f"no piece {label!r} in the scene (pieces: {known})") from None
 
-    def _run_until(self, t_end: float, track: tuple[str, Reference] | None) -> list[float]:
-        """Advance in CHECK_PERIOD chunks, checking sleep and (optionally) tracking."""
+    def _run_until(
+        self,
+        t_end: float,
+        track: tuple[str, Reference] | None,
+        until: Guard | None = None,
+        settle: float = 0.0,
+    ) -> list[float]:
+        """Advance in CHECK_PERIOD chunks, checking sleep and (optionally) tracking and a
+        guard (``follow``)."""
         errors: list[float] = []
         stats = self.stats
+        start = self.time
         while self.time < t_end - 1e-9:
             t0 = self.time
             t1 = min(t_end, t0 + CHECK_PERIOD)
@@ -423,12 +465,18 @@ class SimStation:
             stats.steps += round((self.time - t0) / self.scenario.time_step)
             if self.config.sleep:
                 self._sleeper.update(self.context, self.time - t0)
+            self._park_fallen_in()
             stats.checks += 1
             stats.awake_piece_steps += len(self._parts.pieces) - len(self._sleeper.asleep)
             if track is not None:
                 arm, reference = track
                 q = self.arm_positions(arm)
                 errors.append(float(np.max(np.abs(q - reference.desired(self.time)))))
+                hold = None if until is None else until(q, self.time - start)
+                if hold is not None:
+                    controller = self._parts.controllers[arm]
+                    controller.command(Reference.hold(vec(hold), controller.model, self.time))
+                    track, until, t_end = None, None, self.time + settle
         return errors
 
 

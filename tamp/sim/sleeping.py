@@ -32,6 +32,7 @@ from pydrake.geometry import (
     Cylinder,
     FilterId,
     GeometrySet,
+    Mesh,
     SceneGraph,
     Sphere,
 )
@@ -71,13 +72,22 @@ class _Primitives:
 _BOX, _CYLINDER, _SPHERE = 0, 1, 2
 
 
-def _primitive(shape: Any) -> tuple[int, tuple[float, float, float]]:
+def _primitive(shape: Any) -> tuple[int, tuple[float, float, float], Array]:
+    """(kind, half-extents, centre in the geometry frame)."""
+    centre = np.zeros(3)
+    if isinstance(shape, Mesh):
+        # A mesh (the hollow ball) counts as its bounding sphere: conservative, and it only
+        # decides when pieces wake.
+        hull = shape.GetConvexHull()
+        v = np.array([hull.vertex(i) for i in range(hull.num_vertices())])
+        centre = (v.min(axis=0) + v.max(axis=0)) / 2
+        return _SPHERE, (float(np.linalg.norm(v - centre, axis=1).max()), 0.0, 0.0), centre
     if isinstance(shape, Box):
-        return _BOX, (shape.width() / 2, shape.depth() / 2, shape.height() / 2)
+        return _BOX, (shape.width() / 2, shape.depth() / 2, shape.height() / 2), centre
     if isinstance(shape, Cylinder):
-        return _CYLINDER, (shape.radius(), shape.radius(), shape.length() / 2)
+        return _CYLINDER, (shape.radius(), shape.radius(), shape.length() / 2), centre
     if isinstance(shape, Sphere):
-        return _SPHERE, (shape.radius(), 0.0, 0.0)
+        return _SPHERE, (shape.radius(), 0.0, 0.0), centre
     raise TampError(f"no distance rule for robot collision shape {type(shape).__name__}")
 
 
@@ -125,10 +135,10 @@ class PieceSleeper:
             for index in plant.GetBodyIndices(instance):
                 for g in plant.GetCollisionGeometriesForBody(plant.get_body(index)):
                     X = inspector.GetPoseInFrame(g)
-                    k, h = _primitive(inspector.GetShape(g))
+                    k, h, centre = _primitive(inspector.GetShape(g))
                     owner.append(int(index))
                     R.append(X.rotation().matrix())
-                    p.append(X.translation())
+                    p.append(X.translation() + X.rotation().matrix() @ centre)
                     size.append(h)
                     kind.append(k)
         self._robot = _Primitives(

@@ -62,11 +62,14 @@ NEUTRAL_CATCHER = (0.0, -0.6, 0.0, 2.4, 0.0, 0.8, 0.0)
 GRIPPER_OPEN = (0.035, 0.035)
 """Finger positions (distance of each pad from the centre line) in the neutral pose."""
 
-INSERTION_POINT_W = (1.05, 0.10, 1.20)
-"""Centre of the insertion region (ours): below the camera, between the arms. With the
-cavity's outward normal along INSERTION_NORMAL_W (towards the picker) both arms reach every
-cavity anywhere in the 0.10 m cube around it (checked by IK, drake_models/README.md)."""
-INSERTION_NORMAL_W = (-1.0, 0.0, 0.0)
+INSERTION_POINT_W = (0.95, 0.10, 1.15)
+"""Where the catcher presents a cavity (ours): between the arms, above the table, within the
+picker's top-down reach. Both arms reach it for every cavity (checked by IK when the motion
+layer builds its pose library)."""
+INSERTION_NORMAL_W = (0.0, 0.0, 1.0)
+"""The presented cavity faces up: the picker inserts top-down, as it grasps, and gravity
+pulls a released piece through the hole. Facing the picker (horizontal), a released piece
+pivots on the rim and falls back out: only the 12 mm below the finger tips can enter."""
 
 PICKER, PICKER_GRIPPER = "picker", "picker_gripper"
 CATCHER, CATCHER_SPHERE = "catcher", "catcher_sphere"

@@ -41,7 +41,7 @@ def test_both_arms_hold_their_neutral_pose_under_gravity(sim: SimStation) -> Non
     sim.advance(0.5)
     for arm, q in ((st.PICKER, st.NEUTRAL_PICKER), (st.CATCHER, st.NEUTRAL_CATCHER)):
         assert np.max(np.abs(sim.arm_positions(arm) - np.array(q))) < 1e-4
-    assert sim.asleep() == frozenset(sim.pieces)  # nothing came near the pieces
+    assert sim.truth.asleep() == frozenset(sim.pieces)  # nothing came near the pieces
 
 
 @pytest.mark.parametrize("arm", [st.PICKER, st.CATCHER])

@@ -49,8 +49,8 @@ def test_a_piece_is_picked_carried_by_friction_and_dropped(
     sim: SimStation, ik: PickerIK, repo: Path
 ) -> None:
     label = "triangle"  # the hardest: a vertex against one pad
-    assert label in sim.asleep()
-    start = sim.piece_pose(label).translation()
+    assert label in sim.truth.asleep()
+    start = sim.truth.piece_pose(label).translation()
     trial = pick_and_carry(sim, ik, label)
     assert trial.held_after_close == label
     assert trial.lifted and trial.dropped
@@ -63,25 +63,28 @@ def test_a_piece_is_picked_carried_by_friction_and_dropped(
     assert trial.slip == pytest.approx(committed["slip"], abs=3e-4)
     assert trial.sim_time == pytest.approx(committed["sim_time"], abs=0.05)
     # Put back within a few mm of where it was, and asleep again once the hand left.
-    assert np.linalg.norm(sim.piece_pose(label).translation()[:2] - start[:2]) < 0.01
-    assert label in sim.asleep()
+    assert np.linalg.norm(sim.truth.piece_pose(label).translation()[:2] - start[:2]) < 0.01
+    assert label in sim.truth.asleep()
     # The neighbours never woke up, let alone moved.
     for p in default_scenario().pieces:
         if p.label != label:
-            assert np.linalg.norm(sim.piece_pose(p.label).translation()[:2] - (p.x, p.y)) < 1e-9
+            assert (
+                np.linalg.norm(sim.truth.piece_pose(p.label).translation()[:2] - (p.x, p.y)) < 1e-9
+            )
 
 
 def test_closing_on_nothing_holds_nothing(sim: SimStation) -> None:
     grip = sim.close_gripper()
-    assert grip.held is None and grip.opening < 0.001
+    assert sim.truth.held_piece() is None and grip.opening < 0.001
     grip = sim.open_gripper()
-    assert grip.held is None and grip.opening == pytest.approx(st.GRIPPER_OPEN[0], abs=2e-3)
+    assert sim.truth.held_piece() is None
+    assert grip.opening == pytest.approx(st.GRIPPER_OPEN[0], abs=2e-3)
 
 
 def _grasp(sim: SimStation, ik: PickerIK, label: str) -> np.ndarray:
     """Close on ``label`` where it lies and lift it 0.15; returns the lift posture."""
-    X = sim.piece_pose(label)
-    yaw = grasp_yaw(sim.shape_of(label), float(RollPitchYaw(X.rotation()).vector()[2]))
+    X = sim.truth.piece_pose(label)
+    yaw = grasp_yaw(sim.truth.shape_of(label), float(RollPitchYaw(X.rotation()).vector()[2]))
     x, y = X.translation()[:2]
     q0 = sim.arm_positions(st.PICKER)
     q_pre = ik.solve(top_down(x, y, GRASP_Z + 0.1, yaw), q0)
@@ -89,7 +92,8 @@ def _grasp(sim: SimStation, ik: PickerIK, label: str) -> np.ndarray:
     q_lift = ik.solve(top_down(x, y, GRASP_Z + 0.15, yaw), q_grasp)
     sim.follow(st.PICKER, joint_move(q0, q_pre))
     sim.follow(st.PICKER, joint_move(sim.arm_positions(st.PICKER), q_grasp, 1.0))
-    assert sim.close_gripper().held == label
+    sim.close_gripper()
+    assert sim.truth.held_piece() == label
     sim.follow(st.PICKER, joint_move(sim.arm_positions(st.PICKER), q_lift, 1.0))
     return q_lift
 
@@ -98,13 +102,13 @@ def test_a_piece_knocked_out_of_the_hand_falls(sim: SimStation, ik: PickerIK) ->
     """Fault injection: set_piece_pose moves the held piece; it falls to the table."""
     label = "cross"
     q_lift = _grasp(sim, ik, label)
-    assert sim.held_piece() == label
-    X = sim.piece_pose(label)
+    assert sim.truth.held_piece() == label
+    X = sim.truth.piece_pose(label)
     shifted = vec(np.asarray(X.translation()) + np.array([0.0, 0.08, 0.0]))
     sim.set_piece_pose(label, RigidTransform(X.rotation(), shifted))
     sim.advance(1.0)
-    assert sim.held_piece() is None
-    assert sim.piece_pose(label).translation()[2] == pytest.approx(REST_Z, abs=2e-4)
+    assert sim.truth.held_piece() is None
+    assert sim.truth.piece_pose(label).translation()[2] == pytest.approx(REST_Z, abs=2e-4)
     sim.open_gripper()
     sim.follow(st.PICKER, joint_move(q_lift, st.NEUTRAL_PICKER))
 
@@ -112,24 +116,24 @@ def test_a_piece_knocked_out_of_the_hand_falls(sim: SimStation, ik: PickerIK) ->
 def test_removed_pieces_leave_the_scene_and_the_camera(sim: SimStation) -> None:
     images = sim.render()
     assert images.rgb.shape == (480, 640, 3) and images.label.shape == (480, 640)
-    body = {k: int(sim.plant.GetBodyByName(sim.shape_of(k), sim.station.pieces[k]).index())
+    body = {k: int(sim.plant.GetBodyByName(sim.truth.shape_of(k), sim.station.pieces[k]).index())
             for k in sim.pieces}  # fmt: skip
     seen = set(np.unique(images.label).tolist())
     assert all(b in seen for b in body.values())
     label = "star6"
     sim.remove_piece(label)  # as after an insertion
-    assert label in sim.asleep()
+    assert label in sim.truth.asleep()
     sim.advance(0.2)
-    assert sim.piece_pose(label).translation()[2] == pytest.approx(-PARK_DEPTH)
+    assert sim.truth.piece_pose(label).translation()[2] == pytest.approx(-PARK_DEPTH)
     assert body[label] not in set(np.unique(sim.render().label).tolist())
     # A removed piece can be put back (e.g. to replay a scene): it falls and rests again.
     sim.set_piece_pose(label, RigidTransform(vec([0.78, 0.33, REST_Z + 0.01])))
-    assert label not in sim.asleep()
+    assert label not in sim.truth.asleep()
     sim.advance(0.6)
-    assert sim.piece_pose(label).translation()[2] == pytest.approx(REST_Z, abs=2e-4)
-    assert label in sim.asleep()
+    assert sim.truth.piece_pose(label).translation()[2] == pytest.approx(REST_Z, abs=2e-4)
+    assert label in sim.truth.asleep()
     with pytest.raises(TampError, match="no piece 'nonesuch'"):
-        sim.piece_pose("nonesuch")
+        sim.truth.piece_pose("nonesuch")
 
 
 YAWS = (0.0, 37.0, 101.0)

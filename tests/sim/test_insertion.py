@@ -12,7 +12,6 @@ import numpy as np
 import pytest
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 
-from tamp.domain.scene import TABLE_TOP_Z
 from tamp.domain.shapes import SHAPE_IDS, get_shape
 from tamp.sim import station as st
 from tamp.sim.controllers import vec
@@ -114,8 +113,8 @@ def _carry_to_cavity(sim: SimStation, ik: PickerIK, label: str, turn_deg: float)
     turned by ``turn_deg`` about the cavity normal."""
     from tamp.sim.scripted import GRASP_Z, grasp_yaw, top_down
 
-    shape = sim.shape_of(label)
-    X = sim.piece_pose(label)
+    shape = sim.truth.shape_of(label)
+    X = sim.truth.piece_pose(label)
     yaw = grasp_yaw(shape, float(RollPitchYaw(X.rotation()).vector()[2]))
     x, y = X.translation()[:2]
     q0 = sim.arm_positions(st.PICKER)
@@ -123,12 +122,13 @@ def _carry_to_cavity(sim: SimStation, ik: PickerIK, label: str, turn_deg: float)
     q_grasp = ik.solve(top_down(x, y, GRASP_Z, yaw), q_pre)
     sim.follow(st.PICKER, joint_move(q0, q_pre))
     sim.follow(st.PICKER, joint_move(sim.arm_positions(st.PICKER), q_grasp, 1.0))
-    assert sim.close_gripper().held == label
+    sim.close_gripper()
+    assert sim.truth.held_piece() == label
     sim.follow(st.PICKER, joint_move(sim.arm_positions(st.PICKER), q_pre, 1.0))
     sim.follow(st.PICKER, joint_move(sim.arm_positions(st.PICKER), st.NEUTRAL_PICKER))
     q_cat = ik.present(shape, st.NEUTRAL_CATCHER)
     sim.follow(st.CATCHER, joint_move(sim.arm_positions(st.CATCHER), q_cat))
-    X_TP = sim.tcp_pose().inverse().multiply(sim.piece_pose(label))  # measured in hand
+    X_TP = sim.tcp_pose().inverse().multiply(sim.truth.piece_pose(label))  # measured in hand
     turn = RotationMatrix.MakeZRotation(math.radians(turn_deg))
     X_CP = RigidTransform(turn, vec([0, 0, 0.005 + H]))
     X_WC = sim.cavity_pose(shape)
@@ -143,17 +143,22 @@ def _carry_to_cavity(sim: SimStation, ik: PickerIK, label: str, turn_deg: float)
 @pytest.mark.parametrize(
     ("label", "turn", "fits"), [("hexagon", 0.0, True), ("star5", 10.0, False)]
 )
-def test_a_released_piece_goes_in_or_falls(label: str, turn: float, fits: bool) -> None:
+def test_a_released_piece_drops_through_its_cavity_or_stays_on_the_rim(
+    label: str, turn: float, fits: bool
+) -> None:
+    # Contact alone decides: the cavity faces up, the piece is let go 5 mm above it.
     sim = SimStation(replace(default_scenario(), camera=CameraParams(enabled=False)))
     _carry_to_cavity(sim, PickerIK(), label, turn)
-    verdict = sim.release_into(sim.shape_of(label))
+    X_WC = sim.cavity_pose(sim.truth.shape_of(label))
+    verdict = judge(sim.truth.shape_of(label), sim.truth.piece_pose(label), label, X_WC)
     assert verdict.fits is fits, verdict
-    assert sim.held_piece() is None
+    sim.open_gripper()
+    sim.advance(1.0)
+    assert sim.truth.held_piece() is None
     if fits:
-        assert verdict.offset < 0.001 and abs(verdict.angle_deg) < 1.0
-        assert sim.piece_pose(label).translation()[2] == pytest.approx(-PARK_DEPTH)
+        assert label in sim.truth.in_ball()
+        assert sim.truth.piece_pose(label).translation()[2] == pytest.approx(-PARK_DEPTH)
     else:
-        assert verdict.status is InsertionStatus.MISALIGNED
-        assert abs(verdict.angle_deg) == pytest.approx(turn, abs=1.0)
-        sim.advance(1.5)
-        assert sim.piece_pose(label).translation()[2] < TABLE_TOP_Z + 0.05  # fell to the table
+        assert label not in sim.truth.in_ball()
+        above = X_WC.inverse().multiply(sim.truth.piece_pose(label)).translation()[2]
+        assert above > 0.0  # it rests on the collar, outside the ball

@@ -242,8 +242,14 @@ def test_cavities_spread_over_the_far_side_without_overlap() -> None:
     for sid, (R, p) in models.cavity_poses().items():
         np.testing.assert_allclose(R.T @ R, np.eye(3), atol=1e-12)
         assert np.linalg.det(R) == pytest.approx(1.0)
-        assert np.linalg.norm(p - models.sphere_centre()) == pytest.approx(models.SPHERE_RADIUS)
+        collar = models.SPHERE_RADIUS - models.COLLAR_DEPTH  # on the flat collar
+        assert np.linalg.norm(p - models.sphere_centre()) == pytest.approx(collar)
         assert sid in {s.id for s in SHAPES}
+    # No two collars meet, and every hole lies inside its collar with 2 mm to spare.
+    collar = math.degrees(math.asin(models.COLLAR_RADIUS / models.SPHERE_RADIUS))
+    assert gaps.min() > 2 * collar
+    hole = max(float(np.linalg.norm(s.polygon(CAVITY_SCALE), axis=1).max()) for s in SHAPES)
+    assert hole + 0.002 <= models.COLLAR_RADIUS + 1e-12
 
 
 def test_sphere_frames_sit_on_the_ball() -> None:
@@ -255,7 +261,48 @@ def test_sphere_frames_sit_on_the_ball() -> None:
     for s in SHAPES:
         X = plant.CalcRelativeTransform(context, centre, plant.GetFrameByName(f"cavity_{s.id}"))
         z = X.rotation().matrix()[:, 2]
-        np.testing.assert_allclose(X.translation(), models.SPHERE_RADIUS * z, atol=1e-8)
+        collar = models.SPHERE_RADIUS - models.COLLAR_DEPTH
+        np.testing.assert_allclose(X.translation(), collar * z, atol=1e-8)
+
+
+def test_the_shell_is_hollow_with_a_through_hole_at_every_cavity() -> None:
+    mesh = models.shell_mesh()
+    v, f = mesh.vertices, mesh.faces
+    # Watertight and consistently oriented: every edge is shared by exactly two faces,
+    # once in each direction; the volume is the shell's, far less than the full ball's.
+    edges = Counter(
+        (int(a), int(b)) for t in f for a, b in ((t[0], t[1]), (t[1], t[2]), (t[2], t[0]))
+    )
+    assert all(edges[(b, a)] == 1 for (a, b), n in edges.items() if n == 1)
+    assert all(n == 1 for n in edges.values())
+    a, b, c = v[f[:, 0]], v[f[:, 1]], v[f[:, 2]]
+    volume = float(np.einsum("ij,ij->i", a, np.cross(b, c)).sum()) / 6
+    ball = 4 / 3 * math.pi * models.SPHERE_RADIUS**3
+    assert 0.2 * ball < volume < 0.5 * ball
+    # Along each cavity's axis a ray from outside reaches the inside without crossing the
+    # shell (a hole), while beside the hole it crosses the wall.
+    import manifold3d as mf
+
+    solid = mf.Manifold(mf.Mesh(v.astype(np.float32), f.astype(np.uint32)))
+    centre = models.sphere_centre()
+    for sid, (R, p) in models.cavity_poses().items():
+        n = R[:, 2]
+        through = mf.Manifold.cylinder(0.03, 0.0015).transform(np.column_stack([R, p - 0.015 * n]))
+        beside = through.translate(tuple(R[:, 0] * (models.COLLAR_RADIUS - 0.0005)))
+        assert (solid ^ through).volume() < 1e-12, sid
+        assert (solid ^ beside).volume() > 0.0, sid
+        assert np.linalg.norm(p - centre) > models.SHELL_INNER_RADIUS + 0.005
+
+
+@pytest.mark.parametrize("shape", SHAPES, ids=lambda s: s.id)
+def test_the_contact_mesh_is_the_true_outline(shape: Shape) -> None:
+    mesh = models.outline_tet_mesh(shape.polygon(), PIECE_HEIGHT)
+    v, t = mesh.vertices, mesh.tets
+    vol = np.einsum("ij,ij->i", v[t[:, 1]] - v[t[:, 0]],
+                    np.cross(v[t[:, 2]] - v[t[:, 0]], v[t[:, 3]] - v[t[:, 0]])) / 6  # fmt: skip
+    assert (vol > 0).all()
+    area = models.polygon_moments(shape.polygon())[0]
+    assert float(vol.sum()) == pytest.approx(area * PIECE_HEIGHT, rel=1e-9)  # not the hull's
 
 
 def test_committed_generated_files_do_not_drift() -> None:

@@ -34,7 +34,10 @@ def test_a_one_piece_episode_from_pixels_to_an_inserted_piece(tmp_path: Path) ->
         assert instance.truth is None and instance.n == 1
         episode = run_episode(world, HTN)
         assert episode.summary.success, episode.summary.failure
-        assert world.sim.piece_pose(world.sim.pieces[0]).translation()[2] < -1.0  # in the ball
+        # The push went in by contact, and the piece really fell into the ball (truth).
+        (record,) = world.metrics.insertions
+        assert record.sensed_in and record.true_in and not record.wrong_cavity
+        assert world.sim.truth.in_ball() == {world.sim.pieces[0]}
     html = replay.read_text()
     assert external_urls(html) == []
     assert "animation" in html.lower() and len(html) > 100_000
@@ -46,12 +49,13 @@ def test_a_dropped_piece_is_replanned_and_still_inserted() -> None:
 
     def drop(world: DrakeWorld, action: Action, phase: str) -> None:
         if phase == "lifted" and not dropped:
-            label = world.sim.held_piece()
+            truth = world.sim.truth
+            label = truth.held_piece()
             assert label is not None
-            X = world.sim.piece_pose(label)
+            X = truth.piece_pose(label)
             p = X.translation()
             world.sim.open_gripper()
-            world.sim.set_piece_pose(
+            truth.set_piece_pose(
                 label,
                 RigidTransform([p[0] - 0.03, p[1] + 0.02, TABLE_TOP_Z + PIECE_HEIGHT / 2 + 0.002]),
             )
@@ -64,6 +68,7 @@ def test_a_dropped_piece_is_replanned_and_still_inserted() -> None:
     reasons = [e.reason for e in episode.events if isinstance(e, ReplanEvent)]
     assert ReplanReason.GRASP_FAILED in reasons
     assert episode.summary.success and episode.summary.grasp_failures == 1
+    assert world.stats.slips == 1  # sensed: the fingers closed on after the lift
 
 
 def test_tamp_run_drake_writes_the_log_and_replay_and_counts_actions_of_the_plan(
