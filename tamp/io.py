@@ -28,7 +28,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-from tamp.errors import TampError
+from tamp.errors import InputError, TampError
 
 MAX_INPUT_BYTES = 16 * 1024 * 1024
 """The largest input file read (instances, suites, scenarios are kilobytes)."""
@@ -36,14 +36,6 @@ MAX_NESTING = 64
 """The deepest JSON nesting accepted (an instance nests four levels)."""
 MAX_INT_DIGITS = 30
 """The longest integer literal accepted in JSON input."""
-
-
-class InputError(TampError):
-    """An input file cannot be read as text: not a regular file, too big, not UTF-8..."""
-
-    def __init__(self, source: str, message: str) -> None:
-        self.source = source
-        super().__init__(f"{source}: {message}")
 
 
 class OutputError(TampError):
@@ -63,36 +55,36 @@ def read_text(path: str | Path, limit: int = MAX_INPUT_BYTES) -> str:
     try:
         before = os.stat(path)
     except OSError as e:
-        raise InputError(source, f"cannot read: {e.strerror}") from None
+        raise InputError(None, f"cannot read: {e.strerror}", source) from None
     _regular(before, source)
     if before.st_size > limit:
-        raise InputError(source, f"file is {before.st_size} bytes, more than {limit}")
+        raise InputError(None, f"file is {before.st_size} bytes, more than {limit}", source)
     try:
         fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
     except OSError as e:
-        raise InputError(source, f"cannot read: {e.strerror}") from None
+        raise InputError(None, f"cannot read: {e.strerror}", source) from None
     try:
         after = os.fstat(fd)
         _regular(after, source)  # it may have been swapped between stat and open
         with os.fdopen(fd, "rb", closefd=False) as f:
             data = f.read(limit + 1)
     except OSError as e:
-        raise InputError(source, f"cannot read: {e.strerror}") from None
+        raise InputError(None, f"cannot read: {e.strerror}", source) from None
     finally:
         os.close(fd)
     if len(data) > limit:
-        raise InputError(source, f"file is more than {limit} bytes")
+        raise InputError(None, f"file is more than {limit} bytes", source)
     try:
         return data.decode("utf-8", errors="strict")
     except UnicodeDecodeError as e:
-        raise InputError(source, f"not UTF-8 text (byte {e.start}: {e.reason})") from None
+        raise InputError(None, f"not UTF-8 text (byte {e.start}: {e.reason})", source) from None
 
 
 def _regular(st: os.stat_result, source: str) -> None:
     if stat.S_ISDIR(st.st_mode):
-        raise InputError(source, "is a directory, not a file")
+        raise InputError(None, "is a directory, not a file", source)
     if not stat.S_ISREG(st.st_mode):
-        raise InputError(source, f"is not a regular file ({_kind(st.st_mode)})")
+        raise InputError(None, f"is not a regular file ({_kind(st.st_mode)})", source)
 
 
 def _kind(mode: int) -> str:
@@ -117,7 +109,7 @@ def check_nesting(text: str, source: str, limit: int = MAX_NESTING) -> None:
     for m in _BRACKET.finditer(_STRING.sub("", text)):
         depth += 1 if m.group() in "[{" else -1
         if depth > limit:
-            raise InputError(source, f"nested more than {limit} levels deep")
+            raise InputError(None, f"nested more than {limit} levels deep", source)
 
 
 def _bounded_int(literal: str) -> int:
@@ -149,14 +141,62 @@ def parse_json(text: str, source: str) -> Any:
             text, parse_int=_bounded_int, parse_constant=_no_constant, object_pairs_hook=_unique
         )
     except json.JSONDecodeError as e:
-        raise InputError(source, f"invalid JSON at line {e.lineno}: {e.msg}") from None
+        raise InputError(None, f"invalid JSON at line {e.lineno}: {e.msg}", source) from None
     except (ValueError, RecursionError) as e:
-        raise InputError(source, f"invalid JSON: {e}") from None
+        raise InputError(None, f"invalid JSON: {e}", source) from None
 
 
 def load_json(path: str | Path, limit: int = MAX_INPUT_BYTES) -> Any:
     """``parse_json`` of ``read_text(path)``."""
     return parse_json(read_text(path, limit), str(path))
+
+
+MAX_YAML_NODES = 100_000
+"""The most YAML nodes a document may hold with every alias expanded (a scenario holds
+about a hundred): an alias bomb is refused before anything walks it."""
+
+
+def parse_yaml(text: str, source: str, limit: int = MAX_YAML_NODES) -> Any:
+    """Parse YAML text safely and boundedly: the safe loader (no tags run code), no key
+    twice in one mapping, bounded flow nesting and block depth, and at most ``limit`` nodes
+    with aliases expanded; any problem is one ``InputError``."""
+    import yaml
+
+    from tamp.yaml_loader import StrictLoader, expanded_size
+
+    check_nesting(text, source)
+    loader = StrictLoader(text)
+    try:
+        node = loader.get_single_node()
+        if node is None:
+            return None
+        if expanded_size(node, limit) > limit:
+            raise InputError(None, f"more than {limit} YAML nodes with aliases expanded", source)
+        return loader.construct_document(node)
+    except yaml.YAMLError as e:
+        raise InputError(None, f"invalid YAML: {_yaml_why(e)}", source) from None
+    except RecursionError:
+        raise InputError(None, "invalid YAML: nested too deep", source) from None
+    except (ValueError, TypeError, OverflowError) as e:  # an absurd literal, a bad key
+        raise InputError(None, f"invalid YAML: {e}", source) from None
+    finally:
+        loader.dispose()  # type: ignore[no-untyped-call]
+
+
+def _yaml_why(e: Exception) -> str:
+    """PyYAML's complaint in a few words and where (its own text spans several lines)."""
+    problem = getattr(e, "problem", None)
+    mark = getattr(e, "problem_mark", None)
+    if problem is None:
+        return " ".join(str(e).split())
+    context = getattr(e, "context", None)
+    where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+    return f"{context + ': ' if context else ''}{problem}{where}"
+
+
+def load_yaml(path: str | Path, limit: int = MAX_INPUT_BYTES) -> Any:
+    """``parse_yaml`` of ``read_text(path)``: a regular file, at most ``limit`` bytes, UTF-8."""
+    return parse_yaml(read_text(path, limit), str(path))
 
 
 # ----------------------------------------------------------------------------- writing

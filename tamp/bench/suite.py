@@ -34,15 +34,13 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from tamp.domain.bounds import RANGES
 from tamp.domain.generate import generate
 from tamp.domain.instance import COLOURS, Instance
 from tamp.domain.params import DEFAULT_NOISE, FeedbackGuess, Params
 from tamp.domain.shapes import SHAPES, shapes_of_colour
-from tamp.errors import TampError, one_line
-from tamp.io import InputError, check_nesting, read_text
+from tamp.errors import InputError, SuiteError
+from tamp.io import load_yaml
 from tamp.planners.registry import ENCODINGS, PLANNERS, Encoding
 
 DOMAIN = "shape-sorter"
@@ -55,34 +53,6 @@ MIN_TIMEOUT_S, MAX_TIMEOUT_S = 0.1, 7 * 24 * 3600.0
 MIN_MEMORY_MB, MAX_MEMORY_MB = 64, 16 * 1024 * 1024
 MAX_SUITE_BYTES = 1024 * 1024
 _RANGE = re.compile(r"^\s*(-?\d+)\s*\.\.\s*(-?\d+)\s*$")
-
-
-class _StrictLoader(yaml.SafeLoader):
-    """PyYAML's safe loader, refusing a key given twice in one mapping."""
-
-    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
-        seen: set[Any] = set()
-        for key_node, _ in node.value:
-            key = self.construct_object(key_node, deep=deep)  # type: ignore[no-untyped-call]
-            try:
-                twice = key in seen
-            except TypeError:  # an unhashable key; the base class says so
-                break
-            if twice:
-                raise yaml.constructor.ConstructorError(
-                    None, None, f"key {key!r:.40} appears twice", key_node.start_mark
-                )
-            seen.add(key)
-        return super().construct_mapping(node, deep)
-
-
-class SuiteError(TampError):
-    """A benchmark suite or its options are bad; the message names file, key and value."""
-
-    def __init__(self, source: str, key: str, message: str) -> None:
-        self.source = source
-        self.key = key
-        super().__init__(f"{one_line(source)}: key '{one_line(key)}': {one_line(message)}")
 
 
 @dataclass(frozen=True)
@@ -173,101 +143,20 @@ class Suite:
 def load_suite(path: str | Path) -> Suite:
     """Read and check a suite file; any problem is a ``SuiteError`` naming file and key."""
     source = str(path)
-    try:  # a regular file, bounded in size and flow nesting, strict UTF-8
-        text = read_text(path, MAX_SUITE_BYTES)
-        check_nesting(text, source)
+    try:  # a regular file, bounded in size, nesting and aliases, strict UTF-8 and YAML
+        data = load_yaml(path, MAX_SUITE_BYTES)
     except InputError as e:
-        raise SuiteError(source, "<file>", str(e).split(": ", 1)[1]) from None
-    try:
-        data = yaml.load(text, Loader=_StrictLoader)  # a SafeLoader: no tags run code
-    except yaml.YAMLError as e:
-        raise SuiteError(source, "<file>", f"invalid YAML: {e}".replace("\n", " ")) from None
-    except (RecursionError, ValueError) as e:  # block nesting too deep, an absurd literal
-        why = "nested too deep" if isinstance(e, RecursionError) else str(e)
-        raise SuiteError(source, "<file>", f"invalid YAML: {why}") from None
+        raise SuiteError("<file>", e.detail, source) from None
     return parse_suite(data, source)
 
 
 def parse_suite(data: Any, source: str = "<suite>") -> Suite:
-    if not isinstance(data, Mapping):
-        raise SuiteError(source, "<file>", f"must be a mapping of keys, got {_show(data)}")
-    _no_unknown(data, _TOP_KEYS, "", source)
-    grid = data.get("grid")
-    if not isinstance(grid, Mapping):
-        raise SuiteError(source, "grid", f"must be a mapping of axes, got {_show(grid)}")
-    _no_unknown(grid, _GRID_KEYS, "grid.", source)
-    for required in ("pieces", "seeds"):
-        if required not in grid:
-            raise SuiteError(source, f"grid.{required}", "is required")
-
-    sizes = [len(_expand(grid.get(key, [None]), f"grid.{key}", source)) for key in _GRID_KEYS]
-    if math.prod(sizes) > MAX_POINTS:  # counted before a single point is made
-        raise SuiteError(source, "grid", f"has {math.prod(sizes)} points, more than {MAX_POINTS}")
-
-    def axis(key: str, parse: Callable[[Any, str], Any], default: Any) -> list[Any]:
-        where = f"grid.{key}"
-        raw = grid.get(key, [default])
-        values = _expand(raw, where, source)
-        if not values:
-            raise SuiteError(source, where, "must list at least one value")
-        out = [parse(v, where) for v in values]
-        if len(set(out)) != len(out):
-            raise SuiteError(source, where, f"lists a value twice: {_show(raw)}")
-        return out
-
-    def check(test: Callable[[float], bool], rule: str) -> Callable[[Any, str], float]:
-        def parse(v: Any, where: str) -> float:
-            x = _number(v, where, source)
-            if not test(x):
-                raise SuiteError(source, where, f"{rule}, got {_show(v)}")
-            return x
-
-        return parse
-
-    def int_in(lo: int, hi: int | None) -> Callable[[Any, str], int]:
-        def parse(v: Any, where: str) -> int:
-            if isinstance(v, bool) or not isinstance(v, int):
-                raise SuiteError(source, where, f"must be an integer, got {_show(v)}")
-            if v < lo or (hi is not None and v > hi):
-                bound = f"in {lo}..{hi}" if hi is not None else f">= {lo}"
-                raise SuiteError(source, where, f"must be {bound}, got {v}")
-            return v
-
-        return parse
-
-    def guess(v: Any, where: str) -> FeedbackGuess:
-        if v == "ml":
-            return "ml"
-        if v == "any":
-            return "any"
-        raise SuiteError(source, where, f"must be 'ml' or 'any', got {_show(v)}")
-
-    pieces = axis("pieces", int_in(1, len(SHAPES)), None)
-    colours = axis("colours", lambda v, w: _colours(v, w, source), "all")
-    noise = axis("noise", check(lambda x: 0 <= x <= 1, "must lie in [0, 1]"), DEFAULT_NOISE)
-    zeta = axis("zeta", check(lambda x: 0 <= x <= 1, "must lie in [0, 1]"), _DEFAULTS.zeta)
-    b_min = axis("b_min", check(lambda x: 0 <= x <= 1, "must lie in [0, 1]"), _DEFAULTS.b_min)
-    rho_lo, rho_hi, _ = RANGES["rho"]
-    rho = axis(
-        "rho", check(lambda x: rho_lo <= x <= rho_hi, f"must lie in [{rho_lo:g}, {rho_hi:g}]"),
-        _DEFAULTS.rho,
-    )  # fmt: skip
-    fb = axis("feedback_guess", guess, _DEFAULTS.feedback_guess)
-    seeds = axis("seeds", int_in(0, MAX_SEED), None)
-
-    for n, cs in itertools.product(pieces, colours):
-        room = _pool_size(cs)
-        if n > room:
-            raise SuiteError(
-                source,
-                "grid.pieces",
-                f"{n} pieces do not fit colours {','.join(cs) or 'all'} "
-                f"({room} shapes); lower grid.pieces or widen grid.colours",
-            )
-    points = tuple(
-        Point(*combo)
-        for combo in itertools.product(pieces, colours, noise, zeta, b_min, rho, fb, seeds)
-    )
+    """Check suite data (parsed YAML) in phases: the keys, the grid's axes (counted before
+    any is expanded), that every size fits its colours; then the points and the options."""
+    grid = _grid(data, source)
+    pieces, colours, *knobs, seeds = _axes(grid, source)
+    _check_fit(pieces, colours, source)
+    points = tuple(Point(*combo) for combo in itertools.product(pieces, colours, *knobs, seeds))
     return Suite(
         source=source,
         name=_text(data.get("name", Path(source).stem), "name", source),
@@ -280,13 +169,107 @@ def parse_suite(data: Any, source: str = "<suite>") -> Suite:
     )
 
 
+def _grid(data: Any, source: str) -> Mapping[str, Any]:
+    """The top level and the grid's keys: known, and the required axes present."""
+    if not isinstance(data, Mapping):
+        raise SuiteError("<file>", f"must be a mapping of keys, got {_show(data)}", source)
+    _no_unknown(data, _TOP_KEYS, "", source)
+    grid = data.get("grid")
+    if not isinstance(grid, Mapping):
+        raise SuiteError("grid", f"must be a mapping of axes, got {_show(grid)}", source)
+    _no_unknown(grid, _GRID_KEYS, "grid.", source)
+    for required in ("pieces", "seeds"):
+        if required not in grid:
+            raise SuiteError(f"grid.{required}", "is required", source)
+    sizes = [len(_expand(grid.get(key, [None]), f"grid.{key}", source)) for key in _GRID_KEYS]
+    if math.prod(sizes) > MAX_POINTS:  # counted before a single point is made
+        raise SuiteError("grid", f"has {math.prod(sizes)} points, more than {MAX_POINTS}", source)
+    return grid
+
+
+_Parse = Callable[[Any, str, str], Any]
+"""An axis value's check: (value, key, source) -> the value as the Point holds it."""
+
+
+def _axes(grid: Mapping[str, Any], source: str) -> list[list[Any]]:
+    """Every axis of the grid, checked, in the order of ``Point``'s fields."""
+    unit = _bounded(lambda x: 0 <= x <= 1, "must lie in [0, 1]")
+    rho_lo, rho_hi, _ = RANGES["rho"]
+    rho = _bounded(lambda x: rho_lo <= x <= rho_hi, f"must lie in [{rho_lo:g}, {rho_hi:g}]")
+    parsers: dict[str, tuple[_Parse, Any]] = {
+        "pieces": (_int_in(1, len(SHAPES)), None),
+        "colours": (_colours, "all"),
+        "noise": (unit, DEFAULT_NOISE),
+        "zeta": (unit, _DEFAULTS.zeta),
+        "b_min": (unit, _DEFAULTS.b_min),
+        "rho": (rho, _DEFAULTS.rho),
+        "feedback_guess": (_guess, _DEFAULTS.feedback_guess),
+        "seeds": (_int_in(0, MAX_SEED), None),
+    }
+    return [_axis(grid, key, *parsers[key], source) for key in _GRID_KEYS]
+
+
+def _axis(grid: Mapping[str, Any], key: str, parse: _Parse, default: Any, source: str) -> list[Any]:
+    where = f"grid.{key}"
+    raw = grid.get(key, [default])
+    values = _expand(raw, where, source)
+    if not values:
+        raise SuiteError(where, "must list at least one value", source)
+    out = [parse(v, where, source) for v in values]
+    if len(set(out)) != len(out):
+        raise SuiteError(where, f"lists a value twice: {_show(raw)}", source)
+    return out
+
+
+def _bounded(test: Callable[[float], bool], rule: str) -> _Parse:
+    def parse(v: Any, where: str, source: str) -> float:
+        x = _number(v, where, source)
+        if not test(x):
+            raise SuiteError(where, f"{rule}, got {_show(v)}", source)
+        return x
+
+    return parse
+
+
+def _int_in(lo: int, hi: int) -> _Parse:
+    def parse(v: Any, where: str, source: str) -> int:
+        if isinstance(v, bool) or not isinstance(v, int):
+            raise SuiteError(where, f"must be an integer, got {_show(v)}", source)
+        if not lo <= v <= hi:
+            raise SuiteError(where, f"must be in {lo}..{hi}, got {v}", source)
+        return v
+
+    return parse
+
+
+def _guess(v: Any, where: str, source: str) -> FeedbackGuess:
+    if v == "ml":
+        return "ml"
+    if v == "any":
+        return "any"
+    raise SuiteError(where, f"must be 'ml' or 'any', got {_show(v)}", source)
+
+
+def _check_fit(pieces: list[int], colours: list[tuple[str, ...]], source: str) -> None:
+    """Every size fits every colour set: n pieces need n shapes of those colours."""
+    for n, cs in itertools.product(pieces, colours):
+        room = _pool_size(cs)
+        if n > room:
+            raise SuiteError(
+                "grid.pieces",
+                f"{n} pieces do not fit colours {','.join(cs) or 'all'} "
+                f"({room} shapes); lower grid.pieces or widen grid.colours",
+                source,
+            )
+
+
 def check_planners(raw: Any, source: str, key: str) -> tuple[str, ...]:
     """A list (or comma-separated string) of registered planner names."""
     names = _names(raw, source, key)
     for name in names:
         if name not in PLANNERS:
             raise SuiteError(
-                source, key, f"unknown planner {name!r} (choose from {', '.join(PLANNERS)})"
+                key, f"unknown planner {name!r} (choose from {', '.join(PLANNERS)})", source
             )
     return names
 
@@ -294,13 +277,13 @@ def check_planners(raw: Any, source: str, key: str) -> tuple[str, ...]:
 def check_encodings(raw: Any, source: str, key: str) -> tuple[Encoding, ...]:
     names = _names(raw, source, key)
     if not names:
-        raise SuiteError(source, key, "must list at least one encoding")
+        raise SuiteError(key, "must list at least one encoding", source)
     out: list[Encoding] = []
     for name in names:
         match = [e for e in ENCODINGS if e == name]
         if not match:
             raise SuiteError(
-                source, key, f"unknown encoding {name!r} (choose from {', '.join(ENCODINGS)})"
+                key, f"unknown encoding {name!r} (choose from {', '.join(ENCODINGS)})", source
             )
         out.append(match[0])
     return tuple(out)
@@ -310,9 +293,9 @@ def check_timeout(value: Any, source: str, key: str) -> float:
     x = _number(value, key, source)
     if not MIN_TIMEOUT_S <= x <= MAX_TIMEOUT_S:
         raise SuiteError(
-            source,
             key,
             f"must be seconds in [{MIN_TIMEOUT_S:g}, {MAX_TIMEOUT_S:g}], got {_show(value)}",
+            source,
         )
     return x
 
@@ -326,10 +309,10 @@ def check_memory(value: Any, source: str, key: str) -> int | None:
         or not MIN_MEMORY_MB <= value <= MAX_MEMORY_MB
     ):
         raise SuiteError(
-            source,
             key,
             f"must be an integer number of MB in {MIN_MEMORY_MB}..{MAX_MEMORY_MB}, "
             f"got {_show(value)}",
+            source,
         )
     return value
 
@@ -349,9 +332,9 @@ def _names(raw: Any, source: str, key: str) -> tuple[str, ...]:
     if isinstance(raw, str):
         raw = [s.strip() for s in raw.split(",") if s.strip()]
     if not isinstance(raw, list) or not all(isinstance(s, str) for s in raw):
-        raise SuiteError(source, key, f"must be a list of names, got {_show(raw)}")
+        raise SuiteError(key, f"must be a list of names, got {_show(raw)}", source)
     if len(set(raw)) != len(raw):
-        raise SuiteError(source, key, f"lists a name twice: {_show(raw)}")
+        raise SuiteError(key, f"lists a name twice: {_show(raw)}", source)
     return tuple(raw)
 
 
@@ -359,7 +342,7 @@ def _no_unknown(data: Mapping[Any, Any], allowed: Sequence[str], prefix: str, so
     for key in data:
         if key not in allowed:
             raise SuiteError(
-                source, f"{prefix}{key}", f"unknown key (allowed: {', '.join(allowed)})"
+                f"{prefix}{key}", f"unknown key (allowed: {', '.join(allowed)})", source
             )
 
 
@@ -367,37 +350,37 @@ def _expand(raw: Any, where: str, source: str) -> list[Any]:
     """A list stays a list, a scalar becomes one value, "a..b" an inclusive integer range."""
     if isinstance(raw, str) and (m := _RANGE.match(raw)):
         if max(len(m.group(1)), len(m.group(2))) > 20:
-            raise SuiteError(source, where, f"range bounds too long: {_show(raw)}")
+            raise SuiteError(where, f"range bounds too long: {_show(raw)}", source)
         lo, hi = int(m.group(1)), int(m.group(2))
         if lo > hi:
-            raise SuiteError(source, where, f"empty range {raw!r}")
+            raise SuiteError(where, f"empty range {raw!r}", source)
         if hi - lo + 1 > MAX_POINTS:  # checked before the range is expanded
             raise SuiteError(
-                source, where, f"range {raw!r} has {hi - lo + 1} values, more than {MAX_POINTS}"
+                where, f"range {raw!r} has {hi - lo + 1} values, more than {MAX_POINTS}", source
             )
         return list(range(lo, hi + 1))
     if isinstance(raw, list):
         return raw
     if isinstance(raw, Mapping) or raw is None:
-        raise SuiteError(source, where, f"must be a value or a list of values, got {_show(raw)}")
+        raise SuiteError(where, f"must be a value or a list of values, got {_show(raw)}", source)
     return [raw]
 
 
 def _number(v: Any, where: str, source: str) -> float:
     if isinstance(v, bool) or not isinstance(v, int | float):
-        raise SuiteError(source, where, f"must be a number, got {_show(v)}")
+        raise SuiteError(where, f"must be a number, got {_show(v)}", source)
     try:
         x = float(v)
     except OverflowError:
         x = math.inf
     if not math.isfinite(x):
-        raise SuiteError(source, where, f"must be a finite number, got {_show(v)}")
+        raise SuiteError(where, f"must be a finite number, got {_show(v)}", source)
     return x
 
 
 def _text(v: Any, where: str, source: str) -> str:
     if not isinstance(v, str):
-        raise SuiteError(source, where, f"must be a string, got {_show(v)}")
+        raise SuiteError(where, f"must be a string, got {_show(v)}", source)
     return v
 
 
@@ -408,14 +391,14 @@ def _colours(v: Any, where: str, source: str) -> tuple[str, ...]:
     items = [s.strip() for s in v.split(",")] if isinstance(v, str) else v
     if not isinstance(items, list) or not items or not all(isinstance(c, str) for c in items):
         raise SuiteError(
-            source,
             where,
             f"each value must be 'all', a colour or a list of colours, got {_show(v)}",
+            source,
         )
     for c in items:
         if c not in COLOURS:
             raise SuiteError(
-                source, where, f"unknown colour {c!r} (choose from all, {', '.join(COLOURS)})"
+                where, f"unknown colour {c!r} (choose from all, {', '.join(COLOURS)})", source
             )
     return tuple(c for c in COLOURS if c in items)
 

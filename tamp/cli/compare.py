@@ -135,7 +135,7 @@ def settings_from_args(args: argparse.Namespace) -> tuple[Settings, tuple[str, s
     if args.planners is not None:
         planners = check_planners(args.planners, src, "--planners")
     if not planners:
-        raise SuiteError(src, "--planners", "no planners: give --planners or the suite's key")
+        raise SuiteError("--planners", "no planners: give --planners or the suite's key", src)
     encodings = suite.encodings
     if args.encodings is not None:
         encodings = check_encodings(args.encodings, src, "--encodings")
@@ -145,12 +145,12 @@ def settings_from_args(args: argparse.Namespace) -> tuple[Settings, tuple[str, s
     memory = suite.memory_mb if args.memory is None else check_memory(args.memory, src, "--memory")
     if args.scheduler is not None and not _SCHEDULER.match(args.scheduler):
         raise SuiteError(
-            src, "--scheduler", f"must look like tcp://HOST:PORT, got {args.scheduler!r}"
+            "--scheduler", f"must look like tcp://HOST:PORT, got {args.scheduler!r}", src
         )
     least = 0 if args.scheduler else 1
     jobs = args.jobs if args.jobs is not None else least
     if not least <= jobs <= 1024:
-        raise SuiteError(src, "--jobs", f"must be in {least}..1024, got {jobs}")
+        raise SuiteError("--jobs", f"must be in {least}..1024, got {jobs}", src)
     from tamp.planners.registry import get_planner
 
     algos = [
@@ -179,13 +179,13 @@ def _pair(raw: str, algos: Sequence[str], src: str) -> tuple[str, str]:
 
     names = [s.strip() for s in raw.split(",") if s.strip()]
     if len(names) != 2:
-        raise SuiteError(src, "--scatter", f"must name two planners, got {raw!r}")
+        raise SuiteError("--scatter", f"must name two planners, got {raw!r}", src)
     out = []
     for name in names:
         hits = [a for a in algos if a == name or a.split(":")[0] == name]
         if len(hits) != 1:
             why = "is not among the runs" if not hits else f"is ambiguous ({', '.join(hits)})"
-            raise SuiteError(src, "--scatter", f"{name!r} {why}; choose from {', '.join(algos)}")
+            raise SuiteError("--scatter", f"{name!r} {why}; choose from {', '.join(algos)}", src)
         out.append(hits[0])
     return out[0], out[1]
 

@@ -25,8 +25,8 @@ from tamp.domain.actions import NEUTRAL, PICKER_POSES, Pose
 from tamp.domain.bounds import MAX_LEVEL, MIN_SIMILARITY, RANGES, levels_error, range_error
 from tamp.domain.params import Params
 from tamp.domain.shapes import COLOURS, SHAPES
-from tamp.errors import InstanceError, TampError
-from tamp.io import InputError, load_json, parse_json, write_atomic
+from tamp.errors import InputError, InstanceError, TampError
+from tamp.io import load_json, parse_json, write_atomic
 
 # The contract fixes the shapes and their colours (docs/domain.md section 1).
 SHAPE_COLOURS: Mapping[str, str] = MappingProxyType({s.id: s.colour for s in SHAPES})
@@ -173,18 +173,18 @@ def load(path: str | Path) -> Instance:
     try:  # a regular file, bounded in size and nesting, strict UTF-8 and strict JSON
         data = load_json(path)
     except InputError as e:
-        raise InstanceError("<file>", str(e).split(": ", 1)[1], str(path)) from None
+        raise InstanceError("<file>", e.detail, str(path)) from None
     try:
         return from_dict(data)
     except InstanceError as e:
-        raise InstanceError(e.field, str(e).split(": ", 1)[1], str(path)) from None
+        raise e.at(str(path)) from None
 
 
 def loads(text: str) -> Instance:
     try:
         data = parse_json(text, "<text>")
     except InputError as e:
-        raise InstanceError("<text>", str(e).split(": ", 1)[1]) from None
+        raise InstanceError("<text>", e.detail) from None
     return from_dict(data)
 
 
@@ -431,6 +431,7 @@ def _validate_params(p: Params) -> None:
         ("match_sigma", p.match_sigma is None or 0 < p.match_sigma <= 1, "must be null or <= 1"),
         ("match_true", 0 < p.match_true <= 1, "must lie in (0, 1]"),
         ("match_slope", 0 <= p.match_slope <= 10, "must lie in [0, 10]"),
+        ("match_gap", 0 <= p.match_gap <= 1, "must lie in [0, 1]"),
         ("b_min", 0 <= p.b_min <= 1, "must lie in [0, 1]"),
         ("zeta", 0 <= p.zeta <= 1, "must lie in [0, 1]"),
         ("rho", p.rho >= 0, "must be non-negative"),
