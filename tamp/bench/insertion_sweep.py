@@ -84,22 +84,12 @@ def sweep_shape(
                 push, record = world.probe_insertion(shape, offset / 1000, turn)
                 assert record.start_pose is not None and record.cavity_pose is not None
                 verdict = judge(shape, record.start_pose, shape, record.cavity_pose)
-                out.append(
-                    Trial(
-                        shape,
-                        offset,
-                        turn,
-                        record.offset_mm,
-                        record.angle_deg,
-                        record.tilt_deg,
-                        verdict.status.value,
-                        push.went_in,
-                        1000 * push.depth,
-                        push.stopped,
-                        record.true_depth_mm >= 8.0,
-                        world.sim.time - t0,
-                    )  # fmt: skip
-                )
+                trial = Trial(
+                    shape, offset, turn, record.offset_mm, record.angle_deg, record.tilt_deg,
+                    verdict.status.value, push.went_in, 1000 * push.depth, push.stopped,
+                    record.true_depth_mm >= 1000 * PASS_DEPTH, world.sim.time - t0,
+                )  # fmt: skip
+                out.append(trial)
                 if progress is not None:
                     progress()
     return out
