@@ -231,7 +231,8 @@ def write_atomic(path: str | Path, data: str | bytes) -> Path:
     The temporary file is created exclusively under a random name in the same directory
     (``tempfile.mkstemp``: ``O_CREAT | O_EXCL``, so a planted symlink is refused, not
     followed), given the mode ``open`` would have (mkstemp makes it private), fsynced,
-    then renamed over ``path``.
+    then renamed over ``path``, which must be absent or a regular file (a device, FIFO or
+    socket named as the output is refused, never replaced).
     """
     target = Path(path)
     raw = data.encode("utf-8") if isinstance(data, str) else data
@@ -246,6 +247,7 @@ def write_atomic(path: str | Path, data: str | bytes) -> Path:
             f.write(raw)
             f.flush()
             os.fsync(f.fileno())
+        _check_kind(target, directory=False)  # a rename would replace a device node
         os.replace(tmp, target)
     except BaseException as e:
         with contextlib.suppress(OSError):
@@ -318,17 +320,20 @@ def atomic_directory(path: str | Path, allowed: frozenset[str] | None = None) ->
 
 def check_replaceable(target: Path, allowed: frozenset[str] | None) -> None:
     """Refuse a target directory that holds files this writer did not make."""
-    if target.exists() and not target.is_dir():
-        raise OutputError(str(target), "exists and is not a directory")
-    if target.is_dir():
+    try:
+        _check_kind(target, directory=True)
         others = sorted(
-            p.name for p in target.iterdir() if allowed is None or p.name not in allowed
+            p.name
+            for p in (target.iterdir() if target.is_dir() else ())
+            if allowed is None or p.name not in allowed
         )
-        if others:
-            raise OutputError(
-                str(target),
-                f"holds other files ({', '.join(others[:3])}); choose a new or empty directory",
-            )
+    except OSError as e:
+        raise OutputError(str(target), f"cannot write there: {e.strerror}") from None
+    if others:
+        raise OutputError(
+            str(target),
+            f"holds other files ({', '.join(others[:3])}); choose a new or empty directory",
+        )
     check_writable(target, directory=True)
 
 
@@ -345,29 +350,28 @@ def check_output_dir(path: str | Path, force: bool = False, flag: str = "--force
 def check_writable(path: str | Path, directory: bool = False) -> None:
     """Prove that ``path`` (a file, or with ``directory`` a folder) can be written, now.
 
-    Creates the nearest missing ancestor's probe file and removes it; an error names the
-    location and the reason (read-only, full, not a directory, a pseudo filesystem).
+    A file must be absent or a regular file (never a device, FIFO or socket, which a
+    rename would replace), a folder absent or a folder; the nearest existing ancestor must
+    be a writable directory on a real filesystem: a probe file is created there and removed
+    (a full disk fails here, not at the end of the work). An error names the location and
+    the reason.
     """
     target = Path(path)
-    where = target if directory and target.is_dir() else target.parent
-    if not directory and target.is_dir():
-        raise OutputError(str(target), "is a directory")
-    probe_dir = where
-    while not probe_dir.exists():
-        if probe_dir.parent == probe_dir:
-            break
-        probe_dir = probe_dir.parent
-    if not probe_dir.is_dir():
-        raise OutputError(str(target), f"{probe_dir} is not a directory")
-    if _pseudo(probe_dir):
-        raise OutputError(str(target), f"{probe_dir} is on a pseudo filesystem")
     try:
+        _check_kind(target, directory)
+        probe_dir = target if directory and target.is_dir() else target.parent
+        while not probe_dir.exists() and probe_dir.parent != probe_dir:
+            probe_dir = probe_dir.parent
+        if not probe_dir.is_dir():
+            raise OutputError(str(target), f"{probe_dir} is not a directory")
+        if _pseudo(probe_dir):
+            raise OutputError(str(target), f"{probe_dir} is on a pseudo filesystem")
         fd, probe = tempfile.mkstemp(prefix=".tamp-probe.", dir=probe_dir)
     except OSError as e:
         raise OutputError(str(target), f"cannot write there: {e.strerror}") from None
     try:
         try:
-            os.write(fd, b"\0" * 4096)  # a full disk fails here, not at the end of the work
+            os.write(fd, b"\0" * 4096)
             os.fsync(fd)
         finally:
             os.close(fd)
@@ -378,10 +382,27 @@ def check_writable(path: str | Path, directory: bool = False) -> None:
             os.unlink(probe)
 
 
+def _check_kind(target: Path, directory: bool) -> None:
+    """An existing output must be what will replace it: a regular file, or a folder."""
+    try:
+        st = os.stat(target)
+    except FileNotFoundError:
+        return
+    if directory:
+        if not stat.S_ISDIR(st.st_mode):
+            raise OutputError(str(target), "exists and is not a directory")
+    elif stat.S_ISDIR(st.st_mode):
+        raise OutputError(str(target), "is a directory")
+    elif not stat.S_ISREG(st.st_mode):
+        raise OutputError(str(target), f"is not a regular file ({_kind(st.st_mode)})")
+
+
 def _pseudo(path: Path) -> bool:
-    """/proc, /sys and the like: writes there are not files."""
+    """/proc, /sys, /dev: writes there are not files (or not where files belong)."""
     try:
         resolved = path.resolve()
     except OSError:
         return False
-    return any(resolved == Path(p) or Path(p) in resolved.parents for p in ("/proc", "/sys"))
+    return any(
+        resolved == Path(p) or Path(p) in resolved.parents for p in ("/proc", "/sys", "/dev")
+    )

@@ -13,9 +13,11 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import signal
 import sys
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any, NoReturn
 
 from tamp.cli.signals import EXIT_INTERRUPTED as EXIT_INTERRUPTED
@@ -100,6 +102,22 @@ def _integer(text: str) -> int:
         raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
 
 
+MIN_PORT = 1024  # Drake's Meshcat takes no privileged port
+
+
+def port(text: str) -> int:
+    """A TCP port Meshcat can listen on: 1024..65535."""
+    return int_in(MIN_PORT, 65535)(text)
+
+
+def duration(text: str) -> float:
+    """A length of time from 0 up to a week (``seconds`` without the lower bound)."""
+    x = finite(text)
+    if not 0 <= x <= MAX_SECONDS:
+        raise argparse.ArgumentTypeError(f"expected seconds in [0, {MAX_SECONDS:g}], got {text!r}")
+    return x
+
+
 def seconds(text: str) -> float:
     """A time limit: finite, at least 0.1 s, at most a week."""
     x = finite(text)
@@ -144,6 +162,19 @@ def positive(text: str) -> float:
     return x
 
 
+def millimetres_in(hi: float) -> Callable[[str], float]:
+    """A length in millimetres in [0, hi]."""
+
+    def parse(text: str) -> float:
+        x = finite(text)
+        if not 0 <= x <= hi:
+            raise argparse.ArgumentTypeError(f"expected millimetres in [0, {hi:g}], got {text!r}")
+        return x
+
+    parse.__name__ = "millimetres"
+    return parse
+
+
 def probability(text: str) -> float:
     """A number in [0, 1] (a rate, a noise std on similarities in [0, 1])."""
     x = finite(text)
@@ -175,6 +206,25 @@ def floats(text: str) -> list[float]:
         ) from None
     if not values:
         raise argparse.ArgumentTypeError("expected at least one number")
+    return values
+
+
+def output_path(text: str) -> Path:
+    """A file or folder to write (argparse type): not empty (that would be the current
+    folder), of a sane length. Whether it can be written is checked before the work
+    (``tamp.io.check_writable``)."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("expected a path, got an empty one")
+    if len(os.fsencode(text)) > 4096:
+        raise argparse.ArgumentTypeError(f"a path of {len(text)} characters is too long")
+    return Path(text)
+
+
+def names(text: str) -> list[str]:
+    """A comma-separated list of at least one name."""
+    values = words(text)
+    if not values:
+        raise argparse.ArgumentTypeError(f"expected at least one name, got {text!r}")
     return values
 
 

@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from tamp.cli.ask import terminal_asker
-from tamp.cli.common import EXIT_FAILED, EXIT_OK
+from tamp.cli.common import EXIT_FAILED, EXIT_OK, output_path
 from tamp.cli.pomdp import decision_budget
 from tamp.errors import TampError
 
@@ -29,13 +29,40 @@ def add_drake_options(p: argparse.ArgumentParser) -> None:
         help="drake world: serve Drake's Meshcat live on localhost (prints its address)",
     )  # fmt: skip
     p.add_argument(
-        "--record", type=Path, default=None,
+        "--record", type=output_path, default=None,
         help=f"drake world: write the self-contained HTML replay here (default {DEFAULT_RECORD})",
     )  # fmt: skip
     p.add_argument(
         "--ask", action="store_true",
         help="drake world: a person at the terminal answers receive_feedback",
     )  # fmt: skip
+
+
+_ABSTRACT_ONLY = (
+    ("--noise", "noise"),
+    ("--grasp-failure-rate", "grasp_failure_rate"),
+    ("--poor-grasp-rate", "poor_grasp_rate"),
+    ("--pose-errors", "pose_errors"),
+    ("--pose-softness", "pose_softness"),
+    ("--colours", "colours"),
+)
+"""The run options the Drake world has no use for (its grasps and perception fail by
+physics and pixels): given with --world drake they are refused, as tamp evaluate does."""
+
+
+def check_drake_run(args: argparse.Namespace, defaults: argparse.Namespace) -> None:
+    """What a Drake episode refuses before pydrake loads: options only the abstract world
+    reads (set away from their ``defaults``), and outputs that cannot be written."""
+    from tamp.io import check_writable
+
+    given = [flag for flag, key in _ABSTRACT_ONLY if getattr(args, key) != getattr(defaults, key)]
+    if given:
+        raise TampError(
+            f"{', '.join(given)}: the Drake world fails by physics and pixels; "
+            "these apply to --world abstract only"
+        )
+    for path in (args.log or DEFAULT_LOG, args.record or DEFAULT_RECORD):
+        check_writable(path)  # before the episode, not after it
 
 
 def run_drake(args: argparse.Namespace) -> int:

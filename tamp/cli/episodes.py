@@ -19,12 +19,13 @@ from tamp.cli.common import (
     add_noise,
     add_planner,
     int_in,
+    names,
+    output_path,
     positive,
     probabilities,
     probability,
     seconds,
     seed,
-    words,
 )
 from tamp.cli.drake import DRAKE_PLANNER
 from tamp.cli.pomdp import add_budget, decision_budget
@@ -126,12 +127,15 @@ def add_run_parser(subparsers: SubParsers) -> argparse.ArgumentParser:
         help="which answer the planner assumes the user gives (default: the instance's, ml)",
     )  # fmt: skip
     _add_common(r, many=False)
-    r.add_argument("--log", type=Path, default=None, help="write the event log to this JSON file")
+    r.add_argument(
+        "--log", type=output_path, default=None, help="write the event log to this JSON file"
+    )
     from tamp.cli.drake import add_drake_options
 
     add_drake_options(r)
     r.add_argument("--quiet", action="store_true", help="print the summary only")
     r.set_defaults(run=run_run)
+    r.set_defaults(defaults=r.parse_args([]))  # what the Drake world checks options against
     return r
 
 
@@ -146,8 +150,9 @@ def run_run(args: argparse.Namespace) -> int:
     from tamp.worlds.abstract import AbstractWorld, FaultConfig
 
     if args.world == "drake":
-        from tamp.cli.drake import run_drake
+        from tamp.cli.drake import check_drake_run, run_drake
 
+        check_drake_run(args, args.defaults)
         return run_drake(args)
     if (args.instance is None) == (args.pieces is None):
         raise TampError("give exactly one of --pieces N and --instance FILE")
@@ -226,18 +231,18 @@ def add_evaluate_parser(subparsers: SubParsers) -> argparse.ArgumentParser:
         help="keep one random piece of each colour (--pieces is then ignored)",
     )  # fmt: skip
     e.add_argument(
-        "--planners", type=words, default=["fast-downward"],
+        "--planners", type=names, default=["fast-downward"],
         help="comma-separated planners, each NAME or NAME:ENCODING (default fast-downward)",
     )  # fmt: skip
     e.add_argument(
-        "--feedback-guess", type=words, default=["ml"],
+        "--feedback-guess", type=names, default=["ml"],
         help="comma-separated feedback guesses to compare, of ml,any (default ml)",
     )  # fmt: skip
     _add_common(e, many=True)
     add_executors(e)
     e.add_argument("--title", default=None, help="report title (default: derived)")
     e.add_argument(
-        "-o", "--output", type=Path, required=True,
+        "-o", "--output", type=output_path, required=True,
         help="output directory (created; must be empty unless --resume or --force)",
     )  # fmt: skip
     e.add_argument(

@@ -9,23 +9,22 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from tamp.cli.common import EXIT_OK, SubParsers, finite, int_in, seed
+from tamp.cli.common import EXIT_OK, SubParsers, duration, finite, int_in, output_path, port, seed
 from tamp.errors import TampError
 
 PERCEIVE_VIEWS = ("table", "show", "cavity")  # tamp.perception.perceive.VIEWS, without cv2
+PERCEIVE_FILES = frozenset(
+    {f"{stage}.png" for stage in ("1-camera", "2-filtered", "3-depth", "4-masks", "4-region",
+                                  "5-markers", "6-contours", "7-templates")}
+    | {"observation.json"}
+)  # fmt: skip
+"""What ``tamp perceive`` writes: a folder holding only these is replaced whole."""
 
 
 def _distance(text: str) -> float:
     value = finite(text)
     if not 0.3 <= value <= 1.0:
         raise argparse.ArgumentTypeError(f"must be a distance in 0.3..1.0 m, got {text!r}")
-    return value
-
-
-def _seconds(text: str) -> float:
-    value = finite(text)
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"must be at least 0 seconds, got {text!r}")
     return value
 
 
@@ -41,7 +40,11 @@ def add_parsers(sub: SubParsers) -> None:
         "the observation as observation.json.",
     )
     p.add_argument("scenario", nargs="?", type=Path, default=None, help="scenario YAML or JSON")
-    p.add_argument("-o", "--output", type=Path, required=True, help="folder to write into")
+    p.add_argument(
+        "-o", "--output", type=output_path, required=True,
+        help="folder to write (new, empty, or holding only an earlier perceive's files: it is "
+        "replaced whole, or left as it was if anything fails)",
+    )  # fmt: skip
     p.add_argument(
         "--view", choices=PERCEIVE_VIEWS, default="table",
         help="table (default: every piece on the table), show (one piece held face on before "
@@ -88,42 +91,49 @@ def add_parsers(sub: SubParsers) -> None:
         help="the cavity to insert it into (default: the piece's own shape)",
     )  # fmt: skip
     m.add_argument(
-        "--html", type=Path, default=None,
+        "--html", type=output_path, default=None,
         help="also write the animation as a self-contained HTML file",
     )  # fmt: skip
     m.add_argument(
-        "--port", type=int_in(1, 65535), default=None, help="port (default: first free from 7000)"
+        "--port", type=port, default=None, help="port, 1024..65535 (default: first free from 7000)"
     )
     m.add_argument(
-        "--duration", type=_seconds, default=None,
-        help="keep serving S seconds after planning (default: until Ctrl-C)",
+        "--duration", type=duration, default=None,
+        help="keep serving S seconds after planning, at most a week (default: until Ctrl-C)",
     )  # fmt: skip
     m.set_defaults(run=run_motion)
 
 
 def run_perceive(args: argparse.Namespace) -> int:
     from tamp.domain.shapes import SHAPE_IDS
-    from tamp.perception.perceive import run_perceive as perceive
-    from tamp.sim.scenario import scenario_from_path
+    from tamp.io import atomic_directory, check_replaceable
 
+    check_replaceable(args.output, PERCEIVE_FILES)  # before pydrake loads and anything renders
     # Shape ids are checked here: the shapes module needs NumPy, which --help must not load.
     for option, value in (("--shape", args.shape), ("--cavity", args.cavity)):
         if value is not None and value not in SHAPE_IDS:
             raise TampError(f"{option}: unknown shape {value!r} (one of {', '.join(SHAPE_IDS)})")
 
-    report = perceive(
-        scenario_from_path(args.scenario),
-        args.output,
-        view=args.view,
-        frames=args.frames,
-        seed=args.seed,
-        show_shape=args.shape,
-        show_distance=args.distance,
-        show_yaw_deg=args.yaw,
-        cavity=args.cavity,
-    )
+    from tamp.perception.perceive import run_perceive as perceive
+    from tamp.sim.scenario import scenario_from_path
+
+    scenario = scenario_from_path(args.scenario)
+    # The stages are written into a fresh folder that replaces the output in one rename, so
+    # a failed run leaves the previous set whole, never a mix of old and new images.
+    with atomic_directory(args.output, PERCEIVE_FILES) as tmp:
+        report = perceive(
+            scenario,
+            tmp,
+            view=args.view,
+            frames=args.frames,
+            seed=args.seed,
+            show_shape=args.shape,
+            show_distance=args.distance,
+            show_yaw_deg=args.yaw,
+            cavity=args.cavity,
+        )
     for path in report.files:
-        print(path)
+        print(args.output / path.name)
     total = sum(report.timings.values())
     print(f"wrote {len(report.files)} files to {args.output} ({total * 1000:.0f} ms of pipeline)")
     return EXIT_OK
@@ -131,6 +141,11 @@ def run_perceive(args: argparse.Namespace) -> int:
 
 def run_motion(args: argparse.Namespace) -> int:
     from tamp.domain.shapes import SHAPE_IDS
+    from tamp.io import check_writable
+
+    if args.html is not None:
+        check_writable(args.html)  # before pydrake loads and the motions are planned
+
     from tamp.motion.cycle import grasp_and_insert
     from tamp.motion.planner import MotionPlanner
     from tamp.motion.show import show_motion

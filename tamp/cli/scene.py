@@ -8,7 +8,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from tamp.cli.common import EXIT_OK, SubParsers, int_in, seconds
+from tamp.cli.common import EXIT_OK, SubParsers, output_path, port, seconds
 from tamp.errors import TampError
 
 
@@ -35,7 +35,7 @@ def add_parsers(sub: SubParsers) -> None:
         "scene and moves the arms",
     )  # fmt: skip
     v.add_argument(
-        "--port", type=int_in(1, 65535), default=None, help="port (default: first free from 7000)"
+        "--port", type=port, default=None, help="port, 1024..65535 (default: first free from 7000)"
     )
     v.add_argument(
         "--duration", type=seconds, default=None, help="stop after S seconds (default: Ctrl-C)"
@@ -50,7 +50,10 @@ def add_parsers(sub: SubParsers) -> None:
         "(default: the Kinect), both arms in a named pose (default: present), as a PNG.",
     )
     r.add_argument("scenario", nargs="?", type=Path, default=None, help="scenario YAML or JSON")
-    r.add_argument("-o", "--output", type=Path, required=True, help="PNG file to write")
+    r.add_argument(
+        "-o", "--output", type=output_path, required=True,
+        help="PNG file to write (replaced whole, or left as it was if anything fails)",
+    )  # fmt: skip
     r.add_argument(
         "--pose",
         choices=tuple(ARM_POSES),
@@ -102,6 +105,10 @@ def _loopback(host: str) -> bool:
 
 
 def run_render(args: argparse.Namespace) -> int:
+    from tamp.io import check_writable
+
+    check_writable(args.output)  # before pydrake loads and the scene renders
+
     from tamp.sim.render import render_scenario, write_png
     from tamp.sim.scenario import scenario_from_path
 

@@ -131,8 +131,13 @@ def render_scenario(
 
 
 def write_png(rgb: npt.NDArray[np.uint8], path: Path) -> None:
+    """Write ``rgb`` as a PNG, atomically (``tamp.io.write_atomic``): ``path`` holds the
+    previous image or the new one, never part of one, and is never a device."""
     import cv2
 
-    path.parent.mkdir(parents=True, exist_ok=True)
-    if not cv2.imwrite(str(path), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR)):
-        raise TampError(f"cannot write {path}")
+    from tamp.io import write_atomic
+
+    ok, data = cv2.imencode(".png", cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
+    if not ok:
+        raise TampError(f"{path}: cannot encode the image as PNG")
+    write_atomic(path, data.tobytes())
