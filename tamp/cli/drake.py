@@ -75,7 +75,8 @@ def run_drake(args: argparse.Namespace) -> int:
     from tamp.executive.loop import ExecutiveConfig, Replanning, run_episode, solve_with
     from tamp.executive.timeline import format_summary, format_timeline
     from tamp.planners.results import PlanResult
-    from tamp.worlds.drake import DrakeConfig, DrakeWorld, ProgressWorld
+    from tamp.replay.page import write_page
+    from tamp.worlds.drake import Disturbances, DrakeConfig, DrakeWorld, ProgressWorld
 
     if args.instance is not None:
         raise TampError(
@@ -92,6 +93,7 @@ def run_drake(args: argparse.Namespace) -> int:
         meshcat=args.meshcat,
         record=record,
         params=model_params(args.noise_model, Params()),
+        disturbances=Disturbances(args.disturbance / 1000, args.disturbance_rate),
     )
     executive = ExecutiveConfig(
         planner=planner,
@@ -121,6 +123,8 @@ def run_drake(args: argparse.Namespace) -> int:
             episode = run_episode(clocked, executive, solve_counted)
     wall = time.perf_counter() - start
     episode.write(log)
+    if Path(record).is_file():  # the world wrote the recording on closing: add the panel
+        write_page(record, episode.to_json(), record, source=str(log))
     if not args.quiet:
         print(format_timeline(episode))
         print()

@@ -12,7 +12,7 @@ import signal
 import sys
 from collections.abc import Sequence
 
-from tamp.cli import calibrate, compare, episodes, planning, robot, scene
+from tamp.cli import calibrate, compare, episodes, planning, replay, robot, scene
 from tamp.cli.common import EXIT_BAD_INPUT, Parser, UsageError, run_guarded, signalled
 from tamp.cli.signals import raising
 
@@ -30,6 +30,7 @@ def build_parser() -> argparse.ArgumentParser:
     episodes.add_parsers(sub)
     compare.add_parsers(sub)
     calibrate.add_parsers(sub)
+    replay.add_parsers(sub)
     return parser
 
 

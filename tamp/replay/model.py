@@ -57,9 +57,10 @@ def read_log(path: Path) -> dict[str, Any]:
     try:
         log = json.loads(text)
     except json.JSONDecodeError as e:
-        raise LogError(
-            f"{path}: not complete JSON (truncated or damaged?): {e.msg} at line {e.lineno}"
-        ) from None
+        where = f"{e.msg} (line {e.lineno}, column {e.colno})"
+        if e.pos >= len(text.rstrip()) - 1:  # the text ends where JSON was still expected
+            raise LogError(f"{path}: truncated: its JSON stops early: {where}") from None
+        raise LogError(f"{path}: not JSON, so not an episode log: {where}") from None
     check_log(log, str(path))
     return log  # type: ignore[no-any-return]
 

@@ -61,7 +61,8 @@ def strip_panel(html: str) -> str:
     end = html.find(END, start)
     if end < 0:
         raise TampError("the page has a replay panel's start but not its end: damaged")
-    return html[:start] + html[end + len(END) :]
+    end += len(END) + (html[end + len(END) : end + len(END) + 1] == "\n")  # compose's newline
+    return html[:start] + html[end:]
 
 
 def panel_block(model: dict[str, Any], scene_commands: int) -> str:
@@ -132,4 +133,4 @@ def write_page(
 
 def replay_from_log(log_path: Path, out: Path, scene: Path | None = None) -> PageFile:
     """``tamp replay``: the page of the saved log ``log_path``."""
-    return write_page(out, read_log(log_path), scene, source=log_path.name)
+    return write_page(out, read_log(log_path), scene, source=str(log_path))

@@ -104,7 +104,7 @@
         `<span class="tamp-shape" data-shape="${esc(s)}">${esc(s)} ` +
         `${num("S", x.similarity[s], 2)}/${num("P", x.probability[s], 2)}</span>`).join("");
       rows += `<tr data-blob="${esc(id)}" class="${b.holding === id ? "held" : ""}">` +
-        `<td>${esc(id)}${b.holding === id ? " &#9995;" : ""}</td>` +
+        `<td>${esc(id)}${b.holding === id ? " (held)" : ""}</td>` +
         `<td data-field="ml" data-value="${esc(x.ml_shape)}">${esc(x.ml_shape)}${x.committed ? " &#10003;" : ""}</td>` +
         `<td>${bar(x.eta, b.threshold, x.eta >= b.threshold)} ${num("eta", x.eta, 3)}</td>` +
         `<td>${shapes}</td></tr>`;
