@@ -20,7 +20,7 @@ from scipy.sparse.csgraph import maximum_bipartite_matching
 
 from tamp.domain.instance import Instance
 from tamp.domain.params import Params
-from tamp.domain.similarity import similarity_table
+from tamp.domain.similarity import expected_similarity
 
 FloatArray = NDArray[np.float64]
 
@@ -206,22 +206,24 @@ def likelihood_weights(S: ArrayLike, shapes: Sequence[str], params: Params) -> F
     """W[i, j] = p(row i of S | blob i is shape j), each row scaled to a maximum of 1.
 
     The row's similarities to the templates c it was compared with (its non-zero
-    entries) are independent normals of mean match_true - match_slope * (1 - sim(j, c)),
-    sim the outline similarity, and std match_sigma. A zero S[i, j] (never compared, or
+    entries) are independent normals of std match_sigma and mean match_true for c = j,
+    match_true - match_gap - match_slope * (1 - sim(j, c)) otherwise (sim: the outline
+    similarity). A zero S[i, j] (never compared, or
     ruled out by a failed insertion) gives W[i, j] = 0.
     """
     A = np.array(S, dtype=float)
     sigma = params.match_sigma
     if sigma is None:
         raise ValueError("likelihood_weights needs params.match_sigma")
-    table = similarity_table()
     W = np.zeros_like(A)
     for i in range(A.shape[0]):
         seen = [c for c in range(A.shape[1]) if A[i, c] > 0.0]
         loglik = np.full(A.shape[1], -np.inf)
         for j in seen:
             mu = [
-                params.match_true - params.match_slope * (1.0 - table[(shapes[j], shapes[c])])
+                expected_similarity(
+                    shapes[j], shapes[c], params.match_true, params.match_gap, params.match_slope
+                )
                 for c in seen
             ]
             z = (A[i, seen] - np.asarray(mu)) / sigma

@@ -29,7 +29,14 @@ from tamp.belief import angular_difference
 from tamp.domain.actions import Insert, ObserveTable, Pick, ShowBlob
 from tamp.domain.generate import generate
 from tamp.domain.instance import BlobTruth
-from tamp.domain.noise_fit import InsertionJudge, Progress, Samples, fit, insertion_trials
+from tamp.domain.noise_fit import (
+    HeldOutScene,
+    InsertionJudge,
+    Progress,
+    Samples,
+    fit,
+    insertion_trials,
+)
 from tamp.domain.noise_model import NoiseModel, Provenance, Tolerance
 from tamp.domain.params import Params
 from tamp.domain.shapes import SHAPE_IDS, get_shape
@@ -144,3 +151,49 @@ def calibrate_drake(
     insertion_trials(geometric_judge, tolerances, trials, rng, samples)
     made_by = Provenance(command, (CALIBRATION_SEED,), __version__, "drake", profile)
     return fit(samples, made_by, tolerances, Params().delta)
+
+
+def heldout_abstract(scenes: int, looks: int, seed: int) -> list[HeldOutScene]:
+    """Held-out scenes of the abstract world (seeds seed, seed+1, ...), as
+    ``tamp.perception.calibrate.heldout_rendered`` measures the rendered one; the held
+    piece's place in the hand is its fused table error (the world grasps there)."""
+    out = []
+    for k in range(scenes):
+        inst = generate(2 + k % 9, seed + k)
+        assert inst.truth is not None
+        truth = {t.blob: t for t in inst.truth.blobs}
+        world = AbstractWorld(inst, seed + k, FaultConfig())
+        world.reset()
+        errors: dict[str, list[np.ndarray]] = {b.id: [] for b in inst.blobs}
+        for _ in range(looks):
+            obs = world.execute(ObserveTable()).table
+            assert obs is not None
+            for blob, point in obs.centroids:
+                errors[blob].append(np.subtract(point, truth[blob].position))
+        rows = tuple(
+            {s.id: inst.similarity[i][j] for j, s in enumerate(inst.shapes) if s.colour == b.colour}
+            for i, b in enumerate(inst.blobs)
+        )
+        j = k % inst.n
+        blob = inst.blobs[j].id
+        shape = truth[blob].shape
+        world.execute(Pick(blob))
+        shows = [world.execute(ShowBlob(blob)) for _ in range(looks)]
+        period = get_shape(shape).period_deg
+        rot = [
+            angular_difference(o.rotation_deg or 0.0, truth[blob].rotation_deg, period)
+            for o in shows
+        ]
+        hand = np.cumsum(errors[blob], axis=0) / np.arange(1, looks + 1)[:, None]
+        out.append(
+            HeldOutScene(
+                tuple(truth[b.id].shape for b in inst.blobs),
+                rows,
+                tuple(np.array(errors[b.id]) for b in inst.blobs),
+                j,
+                tuple(dict(o.similarity) for o in shows),
+                np.array(rot),
+                np.repeat(hand[-1:], looks, axis=0),
+            )
+        )
+    return out

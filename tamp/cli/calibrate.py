@@ -90,7 +90,7 @@ def add_parsers(sub: SubParsers) -> None:
     )  # fmt: skip
     c.add_argument(
         "--profile", choices=("default", "hard"), default="default",
-        help="the Drake world's sensor: default, or hard (lighting per scene, blur, half "
+        help="the Drake world's sensor: default, or hard (light and shade per scene, blur, 1/6 "
         "resolution, depth holes at edges) (default default)",
     )  # fmt: skip
     c.add_argument(

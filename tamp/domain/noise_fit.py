@@ -7,8 +7,8 @@ Both worlds' calibrations (``tamp calibrate``) measure the same things and fit t
   the scene means, less the random part's share of it (var(mean) = floor^2 + random^2 / n),
   and none where that is within three standard errors of none.
 * ``pair_stats`` and ``fit_similarity``: the similarity rows per true shape, and the
-  likelihood the exact match posterior uses (a least-squares line through the outline
-  similarities, the residual's RMS as its std).
+  likelihood the exact match posterior uses (means by least squares on the outline
+  similarities, the std that gives the true shapes the most posterior probability).
 """
 
 from __future__ import annotations
@@ -30,7 +30,7 @@ from tamp.domain.noise_model import (
     Tolerance,
 )
 from tamp.domain.shapes import SHAPE_IDS
-from tamp.domain.similarity import similarity_table
+from tamp.domain.similarity import expected_similarity, similarity_table
 
 Row = Mapping[str, float]
 """One similarity row: template -> similarity."""
@@ -111,8 +111,9 @@ def split_errors(series: Sequence[npt.ArrayLike]) -> ErrorModel:
     squares = np.array([a.mean(axis=0) for a in arrays]).ravel() ** 2
     n_mean = float(np.mean([len(a) for a in arrays]))
     floor_var = float(np.mean(squares)) - random_var / n_mean
-    # A floor within three standard errors of none is sampling noise of the scene means.
-    if floor_var < 3.0 * float(np.std(squares)) / math.sqrt(len(squares)):
+    # Without a floor each squared scene mean is random_var / n times a chi-square of one
+    # degree (variance 2): within three of that mean's standard errors it is noise.
+    if floor_var < 3.0 * math.sqrt(2.0 / len(squares)) * random_var / n_mean:
         floor_var = 0.0
     samples = sum(len(a) for a in arrays)
     return ErrorModel(math.sqrt(random_var), math.sqrt(floor_var), samples)
@@ -134,24 +135,80 @@ def pair_stats(samples: Sequence[tuple[str, Row]]) -> dict[str, dict[str, PairSt
 
 
 def fit_similarity(samples: Sequence[tuple[str, Row]]) -> SimilarityFit:
-    """The line mean = true_mean - slope * (1 - sim(true, template)) through every sampled
-    similarity, and the RMS residual as the std (at least 1e-3)."""
+    """The likelihood's means by least squares: the own template's mean similarity
+    (true_mean), and a line through the other templates' similarities against 1 - their
+    outline similarity (intercept true_mean - gap, slope -slope); the RMS residual over all
+    of them is the std (at least 1e-3)."""
     table = similarity_table()
-    xs, ys = [], []
+    own, xs, ys = [], [], []
     for true, row in samples:
         for c, v in row.items():
-            xs.append(1.0 - table[(true, c)])
-            ys.append(float(v))
-    if not xs:
-        raise ValueError("fit_similarity needs at least one similarity")
+            if c == true:
+                own.append(float(v))
+            else:
+                xs.append(1.0 - table[(true, c)])
+                ys.append(float(v))
+    if not own:
+        raise ValueError("fit_similarity needs a similarity of a blob to its own template")
+    true_mean = min(1.0, max(1e-3, float(np.mean(own))))
     x, y = np.asarray(xs), np.asarray(ys)
-    if np.ptp(x) > 0:
-        slope, intercept = np.polyfit(x, y, 1)
-        slope = -float(slope)
+    if len(x) > 1 and np.ptp(x) > 0:
+        slope, intercept = (float(v) for v in np.polyfit(x, y, 1))
+        slope = -slope
     else:
-        slope, intercept = 0.0, float(np.mean(y))
-    true_mean = min(1.0, max(1e-3, float(intercept)))
+        slope, intercept = 0.0, float(np.mean(y)) if len(y) else true_mean
     slope = max(0.0, slope)
-    residual = y - (true_mean - slope * x)
-    sigma = max(1e-3, float(np.sqrt(np.mean(residual**2))))
-    return SimilarityFit(round(true_mean, 6), round(slope, 6), round(sigma, 6))
+    gap = max(0.0, true_mean - intercept)
+    sigma = _posterior_sigma(samples, true_mean, gap, slope)
+    return SimilarityFit(round(true_mean, 6), round(slope, 6), round(sigma, 6), round(gap, 6))
+
+
+SIGMAS = tuple(float(s) for s in np.geomspace(0.005, 0.5, 61))
+"""The stds the likelihood's is chosen from."""
+
+
+def _posterior_sigma(
+    samples: Sequence[tuple[str, Row]], true_mean: float, gap: float, slope: float
+) -> float:
+    """The std whose posterior over a row's shapes (uniform prior) gives the true shapes the
+    most probability: the least mean -log P(true shape | row) over the samples, so that the
+    posterior is calibrated where the means misfit (the residual's RMS would make it
+    unsure of rows it always gets right)."""
+    cases = []
+    for true, row in samples:
+        shapes = sorted(row)
+        if len(shapes) < 2:
+            continue
+        obs = np.array([row[c] for c in shapes])
+        mu = np.array(
+            [[expected_similarity(t, c, true_mean, gap, slope) for c in shapes] for t in shapes]
+        )
+        cases.append((shapes.index(true), ((obs[None, :] - mu) ** 2).sum(axis=1)))
+    if not cases:
+        return SIGMAS[-1]
+
+    def loss(sigma: float) -> float:
+        total = 0.0
+        for k, sq in cases:
+            ll = -0.5 * sq / sigma**2
+            total += float(np.logaddexp.reduce(ll) - ll[k])
+        return total
+
+    return min(SIGMAS, key=loss)
+
+
+@dataclass(frozen=True)
+class HeldOutScene:
+    """One held-out scene for the calibration report: a layout looked at ``looks`` times and
+    one of its pieces (``shown``) held and shown ``looks`` times. Errors are estimate -
+    truth per look (None for a piece the looks did not all find)."""
+
+    shapes: tuple[str, ...]
+    table_rows: tuple[Row | None, ...]
+    table_errors: tuple[np.ndarray | None, ...]
+    shown: int
+    show_rows: tuple[Row, ...]
+    rotation_errors: np.ndarray
+    """(looks,) degrees."""
+    hand_errors: np.ndarray
+    """(looks, 3) metres: the held piece's place in the hand."""

@@ -19,19 +19,12 @@ import numpy as np
 
 from tamp.domain.params import Params
 from tamp.domain.shapes import SHAPE_IDS, Shape, get_shape
-from tamp.io import InputError, check_nesting, read_text, write_atomic
+from tamp.errors import InputError
+from tamp.io import check_nesting, read_text, write_atomic
 
-try:  # the one input-error type, InputError(field, message, source), once it has landed
-    from tamp.errors import InputError as _Unified  # noqa: F401
 
-    def _error(field: str | None, message: str, source: str) -> InputError:
-        return InputError(field, message, source)  # type: ignore[arg-type]
-
-except ImportError:  # until then tamp.io's InputError(source, message)
-
-    def _error(field: str | None, message: str, source: str) -> InputError:
-        where = f"field '{field}': " if field is not None else ""
-        return InputError(source, where + message)
+def _error(field: str | None, message: str, source: str) -> InputError:
+    return InputError(field, message, source)
 
 
 SCHEMA = "tamp-noise-model"
@@ -84,12 +77,14 @@ class PairStats:
 
 @dataclass(frozen=True)
 class SimilarityFit:
-    """The likelihood of a similarity row: a blob of shape t scores template c with mean
-    ``true_mean - slope * (1 - outline_similarity(t, c))`` and std ``sigma``."""
+    """The likelihood of a similarity row: a blob of shape t scores its own template
+    ``true_mean`` on average, another template c ``true_mean - gap - slope * (1 -
+    outline_similarity(t, c))``, each with std ``sigma``."""
 
     true_mean: float
     slope: float
     sigma: float
+    gap: float
 
 
 @dataclass(frozen=True)
@@ -158,6 +153,7 @@ class NoiseModel:
                     "true_mean": self.fit.true_mean,
                     "slope": self.fit.slope,
                     "sigma": self.fit.sigma,
+                    "gap": self.fit.gap,
                 },
                 "rows": {
                     view: {
@@ -215,6 +211,7 @@ def apply(model: NoiseModel, params: Params, shapes: Sequence[str]) -> Params:
         match_sigma=model.fit.sigma,
         match_true=model.fit.true_mean,
         match_slope=model.fit.slope,
+        match_gap=model.fit.gap,
     )
 
 
@@ -239,7 +236,7 @@ def thesis_model(command: str = "tamp.domain.noise_model.thesis_model()") -> Noi
         in_hand=ErrorModel(0.0, 0.0, 0),
         grasp_tolerance_m=d.delta,
         tolerances={s: Tolerance(d.delta, d.alpha_deg) for s in SHAPE_IDS},
-        fit=SimilarityFit(1.0, 1.0, DEFAULT_NOISE),
+        fit=SimilarityFit(1.0, 1.0, DEFAULT_NOISE, 0.0),
         rows={view: rows for view in VIEWS},
         insertion={},
     )
@@ -390,11 +387,12 @@ def from_dict(x: Any, source: str) -> NoiseModel:
     if not tolerances:
         raise r.fail("tolerances", "must name at least one shape", {})
     sim = r.obj(top["similarity"], "similarity", ("fit", "rows"))
-    f = r.obj(sim["fit"], "similarity.fit", ("true_mean", "slope", "sigma"))
+    f = r.obj(sim["fit"], "similarity.fit", ("true_mean", "slope", "sigma", "gap"))
     fit = SimilarityFit(
         r.number(f["true_mean"], "similarity.fit.true_mean", positive=True),
         r.number(f["slope"], "similarity.fit.slope"),
         r.number(f["sigma"], "similarity.fit.sigma", positive=True),
+        r.number(f["gap"], "similarity.fit.gap"),
     )
     insertion = {}
     for s, c in r.obj(top["insertion"], "insertion", None).items():

@@ -30,8 +30,9 @@ class Params:
     sigma_floor (m) and nu_floor_deg: the systematic floor of a table look's and of a
     close-up look's error, which more looks do not average away (docs/domain-rules.md);
     match_sigma: None for the thesis's Sinkhorn-scaled P(M), else the std of a similarity
-    about its mean, and P(M) is the exact posterior over assignments within a colour, with
-    mean match_true - match_slope * (1 - outline similarity) for each template.
+    about its mean, and P(M) is the exact posterior over assignments within a colour: a
+    blob scores its own template match_true on average, another template match_true -
+    match_gap - match_slope * (1 - their outline similarity).
     """
 
     delta: float = 0.005
@@ -51,6 +52,7 @@ class Params:
     match_sigma: float | None = None
     match_true: float = 1.0
     match_slope: float = 1.0
+    match_gap: float = 0.0
 
     def to_dict(self) -> dict[str, Any]:
         """The JSON of the parameters: the calibration fields only where they differ from
@@ -62,4 +64,6 @@ class Params:
         return out
 
 
-CALIBRATION_FIELDS = ("sigma_floor", "nu_floor_deg", "match_sigma", "match_true", "match_slope")
+CALIBRATION_FIELDS = (
+    "sigma_floor", "nu_floor_deg", "match_sigma", "match_true", "match_slope", "match_gap",
+)  # fmt: skip

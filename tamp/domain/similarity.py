@@ -147,6 +147,18 @@ def similarity_table() -> Mapping[tuple[str, str], float]:
     return _table()
 
 
+def expected_similarity(
+    true: str, template: str, true_mean: float, gap: float, slope: float
+) -> float:
+    """The mean similarity of a blob of shape ``true`` to ``template`` in the calibrated
+    likelihood (docs/domain-rules.md): ``true_mean`` for its own template, else
+    ``true_mean - gap - slope * (1 - sim(true, template))``. The thesis's synthetic model
+    is true_mean = 1, gap = 0, slope = 1: the outline similarity itself."""
+    if true == template:
+        return true_mean
+    return true_mean - gap - slope * (1.0 - similarity_table()[(true, template)])
+
+
 def noisy_similarity_row(
     true_shape: Shape,
     candidates: Sequence[Shape],

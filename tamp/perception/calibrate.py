@@ -16,12 +16,13 @@ from __future__ import annotations
 
 import json
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from tamp.domain.noise_fit import Samples
+from tamp.domain.noise_fit import HeldOutScene, Samples
 from tamp.domain.noise_model import Tolerance
 from tamp.domain.shapes import SHAPE_IDS
 from tamp.io import write_atomic
@@ -186,3 +187,45 @@ def geometric_judge(shape: str, dx: float, dy: float, angle_deg: float) -> bool:
     p: Any = np.array([dx, dy, PIECE_HEIGHT / 2 + 0.005])
     X_WP = RigidTransform(RollPitchYaw(0.0, 0.0, np.radians(angle_deg)), p)
     return judge(shape, X_WP, shape, RigidTransform()).fits
+
+
+def heldout_rendered(
+    scenes: int, looks: int, seed: int, profile: str = "default"
+) -> list[HeldOutScene]:
+    """Held-out scenes of the rendered world: layout k (``generated_layout(2 + k % 9,
+    seed + k)``) looked at ``looks`` times, then one of its pieces shown ``looks`` times at
+    a seeded SHOW pose with the others behind it."""
+    sensor = PROFILES[profile]
+    cam = perception_station_camera()
+    pipe = Pipeline(cam.camera)
+    rng = np.random.default_rng(seed)
+    out = []
+    for k, pose in enumerate(calibration_shows(scenes, seed)):
+        layout = generated_layout(2 + k % 9, seed + k)
+        table = profile_table(cam, pipe, layout, sensor, rng, looks)
+        rows, errors = [], []
+        for i in range(len(layout)):
+            seen = [t.pieces[i] for t in table]
+            first = seen[0]
+            ok = first.found and first.colour_ok and bool(first.similarities)
+            rows.append(dict(first.similarities) if ok else None)
+            found = all(p.position_error is not None for p in seen)
+            errors.append(np.array([p.position_error for p in seen]) if found else None)
+        j = k % len(layout)
+        held = replace(pose, shape=layout[j].shape)
+        shown = profile_show(cam, pipe, held, sensor, rng, looks, [*layout[:j], *layout[j + 1 :]])
+        if not all(t.rotation_error_deg is not None and t.position_error for t in shown):
+            continue  # the shown piece was not found in every look
+        out.append(
+            HeldOutScene(
+                tuple(p.shape for p in layout),
+                tuple(rows),
+                tuple(errors),
+                j,
+                tuple(dict(t.similarities) for t in shown),
+                np.array([t.rotation_error_deg for t in shown]),
+                np.array([t.position_error for t in shown]),
+            )
+        )
+    pose_table(cam, ())
+    return out

@@ -112,7 +112,9 @@ class SensorProfile:
     of a Gaussian blur of the colour image (defocus); ``downsample``: the colour and depth
     images seen at 1/n of the resolution (block means, repeated back to full size, so the
     intrinsics stay); ``edge_holes``: the chance, per frame, that a depth pixel on a depth
-    edge (a step of more than 1 cm to a neighbour) reads nothing, as a Kinect's do."""
+    edge (a step of more than 1 cm to a neighbour) reads nothing, as a Kinect's do;
+    ``shadows``: the amplitude of dappled light, a smooth random gain field of correlation
+    length ``shadow_px`` drawn per scene (shade and glare that cut into a piece's face)."""
 
     name: str = "default"
     noise: KinectNoise = KinectNoise()
@@ -121,6 +123,8 @@ class SensorProfile:
     blur_px: float = 0.0
     downsample: int = 1
     edge_holes: float = 0.0
+    shadows: float = 0.0
+    shadow_px: float = 12.0
 
     def scene(self, clean: Frame, rng: np.random.Generator) -> Frame:
         """The scene as this sensor sees it before per-frame noise (one draw of the light)."""
@@ -129,9 +133,13 @@ class SensorProfile:
         gain = rng.uniform(*self.lighting) * (1.0 + self.tint * rng.uniform(-1.0, 1.0, 3))
         rgb: Any = clean.rgb.astype(np.float64) * gain
         depth: Any = clean.depth.astype(np.float64)
-        if self.blur_px > 0:
-            import cv2
+        import cv2
 
+        if self.shadows > 0:  # dappled light: a smooth random gain field of the scene
+            field = cv2.GaussianBlur(rng.standard_normal(depth.shape), (0, 0), self.shadow_px)
+            field *= self.shadows / max(1e-12, float(np.abs(field).max()))
+            rgb *= np.clip(1.0 + field, 0.0, None)[:, :, None]
+        if self.blur_px > 0:
             rgb = cv2.GaussianBlur(rgb, (0, 0), self.blur_px)
         if self.downsample > 1:
             rgb, depth = _coarse(rgb, self.downsample), _coarse(depth, self.downsample)
@@ -176,14 +184,16 @@ def _depth_edges(depth: npt.NDArray[np.float32], step: float = 0.01) -> npt.NDAr
 
 HARD = SensorProfile(
     name="hard",
-    noise=KinectNoise(colour_std=10.0, dropout=0.01),
+    noise=KinectNoise(colour_std=15.0, depth_base=0.003, depth_quadratic=0.006, dropout=0.02),
     lighting=(0.6, 1.2),
     tint=0.08,
-    blur_px=1.5,
-    downsample=2,
-    edge_holes=0.5,
+    blur_px=4.0,
+    downsample=6,
+    edge_holes=1.0,
+    shadows=0.5,
 )
-"""A harder sensor: light drawn per scene, blur, half resolution, holes at depth edges."""
+"""A harder sensor: light and shade drawn per scene, blur, a sixth of the resolution, more
+depth noise and dropouts, and no depth at depth edges."""
 PROFILES = {"default": SensorProfile(), "hard": HARD}
 
 

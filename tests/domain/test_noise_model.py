@@ -15,7 +15,7 @@ from tamp.domain import noise_model as nm
 from tamp.domain.generate import generate
 from tamp.domain.instance import load as load_instance
 from tamp.domain.params import Params
-from tamp.io import InputError
+from tamp.errors import InputError
 
 
 def model_dict() -> dict[str, Any]:
