@@ -165,7 +165,10 @@ def parse_yaml(text: str, source: str, limit: int = MAX_YAML_NODES) -> Any:
     from tamp.yaml_loader import StrictLoader, expanded_size
 
     check_nesting(text, source)
-    loader = StrictLoader(text)
+    try:
+        loader = StrictLoader(text)  # its reader refuses control characters here
+    except yaml.YAMLError as e:
+        raise InputError(None, f"invalid YAML: {_yaml_why(e)}", source) from None
     try:
         node = loader.get_single_node()
         if node is None:

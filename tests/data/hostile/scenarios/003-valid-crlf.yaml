@@ -1,0 +1,4 @@
+time_step: 0.004
+pieces:
+  - {shape: cross, x: 0.70, y: -0.20, yaw_deg: 10.0}
+camera: {width: 64, height: 48}

@@ -1,0 +1,1 @@
+camera: {width: 1, height: 1}

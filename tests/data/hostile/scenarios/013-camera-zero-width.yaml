@@ -1,0 +1,1 @@
+camera: {width: 0, height: 48}

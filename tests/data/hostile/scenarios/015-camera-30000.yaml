@@ -1,0 +1,1 @@
+camera: {width: 30000, height: 30000}

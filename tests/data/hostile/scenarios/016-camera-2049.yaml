@@ -1,0 +1,1 @@
+camera: {width: 2049, height: 48}

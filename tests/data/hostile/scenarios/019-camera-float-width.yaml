@@ -1,0 +1,1 @@
+camera: {width: 64.5, height: 48}

@@ -1,0 +1,1 @@
+camera: {width: true, height: 48}

@@ -1,0 +1,1 @@
+camera: {width: null, height: 48}

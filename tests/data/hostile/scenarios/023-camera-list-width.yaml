@@ -1,0 +1,1 @@
+camera: {width: [640], height: 48}

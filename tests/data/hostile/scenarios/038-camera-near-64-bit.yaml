@@ -1,0 +1,2 @@
+pieces: [{shape: cross, x: 0.70, y: -0.20, yaw_deg: 10.0}]
+camera: {width: 64, height: 48, depth_min: 18446744073709551616}

@@ -1,0 +1,3 @@
+pieces:
+  - {shape: cross, x: 0.7, y: -0.2}
+  - {shape: cross, x: 0.85, y: 0.2}

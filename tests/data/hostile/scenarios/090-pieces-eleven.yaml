@@ -1,0 +1,12 @@
+pieces:
+  - {shape: cross, x: 0.50, y: -0.40}
+  - {shape: cross, x: 0.60, y: -0.30}
+  - {shape: cross, x: 0.70, y: -0.20}
+  - {shape: cross, x: 0.80, y: -0.10}
+  - {shape: cross, x: 0.90, y: 0.00}
+  - {shape: cross, x: 1.00, y: 0.10}
+  - {shape: cross, x: 1.10, y: 0.20}
+  - {shape: cross, x: 1.20, y: 0.30}
+  - {shape: cross, x: 1.30, y: 0.40}
+  - {shape: cross, x: 1.40, y: 0.50}
+  - {shape: cross, x: 0.50, y: 0.60}

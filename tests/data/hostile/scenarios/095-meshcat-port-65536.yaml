@@ -1,0 +1,1 @@
+meshcat: {port: 65536}

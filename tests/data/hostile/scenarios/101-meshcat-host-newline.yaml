@@ -1,0 +1,1 @@
+meshcat: {host: "localhost\nEvil: 1"}

@@ -1,0 +1,1 @@
+meshcat: {host: 7}

@@ -1,0 +1,1 @@
+instance: does-not-exist.json

@@ -1,0 +1,1 @@
+instance: ../scenarios/valid.yaml

@@ -1,0 +1,2 @@
+time_step: 0.004
+time_step: 0.002

@@ -1,0 +1,1 @@
+time_step: !!python/object/apply:os.system ['echo hacked']

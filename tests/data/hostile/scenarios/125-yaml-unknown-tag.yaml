@@ -1,0 +1,1 @@
+time_step: !custom 0.004

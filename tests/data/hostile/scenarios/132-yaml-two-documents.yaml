@@ -1,0 +1,3 @@
+time_step: 0.004
+---
+time_step: 0.002

@@ -1,0 +1,2 @@
+base: &b {width: 64}
+camera: {<<: *b, height: 48}
