@@ -87,10 +87,14 @@ def run_view(args: argparse.Namespace) -> int:
         print(f"warning: Meshcat listens on {where}: anyone who reaches it sees the scene and "
               "moves the arms", flush=True)  # fmt: skip
     try:
-        view(args.scenario, args.host, args.port, args.duration)
+        view(args.scenario, args.host, args.port, args.duration, on_ready=_print_url)
     except KeyboardInterrupt:  # the normal way to stop the viewer
         print("stopped", flush=True)
     return EXIT_OK
+
+
+def _print_url(url: str) -> None:
+    print(f"meshcat: {url}  (Ctrl-C to stop)", flush=True)
 
 
 def _loopback(host: str) -> bool:

@@ -29,7 +29,8 @@ def view(
     stop: threading.Event | None = None,
     on_ready: Callable[[str], None] | None = None,
 ) -> str:
-    """Serve the scene until ``duration`` passes or ``stop`` is set; returns the URL."""
+    """Serve the scene until ``duration`` passes or ``stop`` is set; returns the URL.
+    ``on_ready`` is called with the URL once Meshcat serves (this module prints nothing)."""
     from pydrake.geometry import Meshcat, MeshcatParams
     from pydrake.multibody.meshcat import JointSliders
 
@@ -54,8 +55,7 @@ def view(
     sliders = JointSliders(meshcat, plant)
     slider_context = sliders.CreateDefaultContext()
     url = meshcat.web_url()
-    print(f"meshcat: {url}  (Ctrl-C to stop)", flush=True)
-    if on_ready is not None:
+    if on_ready is not None:  # the caller says where to look (tamp view prints it)
         on_ready(url)
     deadline = None if duration is None else time.monotonic() + duration
     try:
