@@ -16,8 +16,8 @@ from pathlib import Path
 from typing import Any
 
 from tamp.bench.benchmarks import aries_suite
-from tamp.bench.experiment import run_suite
 from tamp.bench.report import markdown_table, write_markdown
+from tamp.cli.bench_options import run_suite_script, suite_options
 
 ROOT = Path(__file__).resolve().parents[1]
 RUNS = ROOT / "build" / "bench-aries"
@@ -26,20 +26,10 @@ RUNS = ROOT / "build" / "bench-aries"
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--instances", type=int, default=30, help="suite size")
-    parser.add_argument("--timeout", type=float, default=60.0, help="seconds per run (default 60)")
-    parser.add_argument("--jobs", type=int, default=1, help="runs at once (default 1)")
-    parser.add_argument("--resume", action="store_true", help="go on with an interrupted run")
-    parser.add_argument(
-        "-o",
-        "--output",
-        type=Path,
-        default=ROOT / "bench/results/aries-opt.md",
-        help="report to write (default bench/results/aries-opt.md)",
-    )
+    suite_options(parser, 60.0, ROOT / "bench/results/aries-opt.md")
     args = parser.parse_args()
-    outcome = run_suite(aries_suite(args.instances, args.timeout), RUNS, args.jobs, args.resume)
-    if outcome.lost:
-        print(f"{len(outcome.lost)} runs could not execute; run again to retry them")
+    outcome = run_suite_script(aries_suite(args.instances, args.timeout), RUNS, args)
+    if outcome is None:
         return 1
     by_problem: dict[str, dict[str, dict[str, Any]]] = {}
     for r in outcome.records:

@@ -34,6 +34,7 @@ from tamp.bench.episode_report import (
 )
 from tamp.bench.episodes import EpisodeRecord, run_episodes
 from tamp.bench.machine import machine_line
+from tamp.cli.bench_options import episode_options
 
 ROOT = Path(__file__).resolve().parents[1]
 THESIS = {
@@ -97,8 +98,7 @@ def render(records: Sequence[EpisodeRecord], wall: float, episodes: int) -> str:
 
 def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0] if __doc__ else None)
-    ap.add_argument("--episodes", type=int, default=30, help="episodes per setting (default 30)")
-    ap.add_argument("--jobs", type=int, default=2, help="parallel local workers (default 2)")
+    episode_options(ap, "setting", ROOT / "bench" / "results")
     ap.add_argument("--scheduler", default=None, help="tcp://HOST:PORT of a Dask scheduler")
     ap.add_argument("--planner", default="fast-downward", help="satisficing planner")
     ap.add_argument(
@@ -106,8 +106,6 @@ def main(argv: Sequence[str] | None = None) -> int:
         default=CHAPTER6_OPTIMAL,
         help="optimal planner for the small experiments ('' skips)",
     )
-    ap.add_argument("--timeout", type=float, default=60.0, help="seconds per planning call")
-    ap.add_argument("--out", type=Path, default=ROOT / "bench" / "results", help="results dir")
     ap.add_argument(
         "--resume", action="store_true", help="go on with an interrupted run's episodes"
     )

@@ -23,6 +23,7 @@ from tamp.bench.benchmarks import TEN_PIECE_FAULTS, ten_piece_specs
 from tamp.bench.episode_report import failures_section, stats_table, summarise
 from tamp.bench.episodes import EpisodeRecord, evaluate
 from tamp.bench.machine import machine_line
+from tamp.cli.bench_options import episode_options
 from tamp.domain.params import Params
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -60,10 +61,7 @@ def render(records: Sequence[EpisodeRecord], wall: float, episodes: int) -> str:
 
 def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0] if __doc__ else None)
-    ap.add_argument("--episodes", type=int, default=30, help="episodes per planner (default 30)")
-    ap.add_argument("--jobs", type=int, default=2, help="parallel local workers (default 2)")
-    ap.add_argument("--timeout", type=float, default=60.0, help="seconds per planning call")
-    ap.add_argument("--out", type=Path, default=ROOT / "bench" / "results", help="results dir")
+    episode_options(ap, "planner", ROOT / "bench" / "results")
     args = ap.parse_args(argv)
     start = time.perf_counter()
     records = evaluate(ten_piece_specs(args.episodes, args.timeout), args.jobs)

@@ -20,8 +20,8 @@ from pathlib import Path
 from typing import Any
 
 from tamp.bench.benchmarks import HTN_ENGINE_PLANNERS, htn_engine_suite
-from tamp.bench.experiment import run_suite
 from tamp.bench.report import markdown_table, write_markdown
+from tamp.cli.bench_options import run_suite_script, suite_options
 from tamp.planners.results import Status
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -38,25 +38,13 @@ def _fmt(x: float | None, digits: int = 3) -> str:
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--timeout", type=float, default=20.0, help="seconds per run (default 20)")
     parser.add_argument("--sizes", default="1,2,4,6,8,10", help="comma-separated piece counts")
     parser.add_argument("--seeds", type=int, default=5, help="instances per size")
-    parser.add_argument("--jobs", type=int, default=1, help="runs at once (default 1)")
-    parser.add_argument("--resume", action="store_true", help="go on with an interrupted run")
-    parser.add_argument(
-        "-o",
-        "--output",
-        type=Path,
-        default=ROOT / "bench/results/htn-engine.md",
-        help="report to write (default bench/results/htn-engine.md)",
-    )
+    suite_options(parser, 20.0, ROOT / "bench/results/htn-engine.md")
     args = parser.parse_args()
     sizes = [int(s) for s in args.sizes.split(",")]
-    outcome = run_suite(
-        htn_engine_suite(sizes, args.seeds, args.timeout), RUNS, args.jobs, args.resume
-    )
-    if outcome.lost:
-        print(f"{len(outcome.lost)} runs could not execute; run again to retry them")
+    outcome = run_suite_script(htn_engine_suite(sizes, args.seeds, args.timeout), RUNS, args)
+    if outcome is None:
         return 1
     total = outcome.manifest.get("wall_time_s", outcome.wall_time_s)
     lines = report(outcome.records, sizes, args.seeds, args.timeout, total)

@@ -16,9 +16,9 @@ import platform
 from pathlib import Path
 
 from tamp.bench.benchmarks import planners_suite
-from tamp.bench.experiment import run_suite
 from tamp.bench.report import markdown_table, write_markdown
 from tamp.bench.suite import Point
+from tamp.cli.bench_options import run_suite_script, suite_options
 from tamp.domain.examples import EXAMPLES
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -27,20 +27,10 @@ RUNS = ROOT / "build" / "bench-planners"
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--timeout", type=float, default=20.0, help="seconds per run (default 20)")
-    parser.add_argument("--jobs", type=int, default=1, help="runs at once (default 1)")
-    parser.add_argument("--resume", action="store_true", help="go on with an interrupted run")
-    parser.add_argument(
-        "-o",
-        "--output",
-        type=Path,
-        default=ROOT / "bench/results/planners.md",
-        help="report to write (default bench/results/planners.md)",
-    )
+    suite_options(parser, 20.0, ROOT / "bench/results/planners.md")
     args = parser.parse_args()
-    outcome = run_suite(planners_suite(args.timeout), RUNS, args.jobs, args.resume)
-    if outcome.lost:
-        print(f"{len(outcome.lost)} runs could not execute; run again to retry them")
+    outcome = run_suite_script(planners_suite(args.timeout), RUNS, args)
+    if outcome is None:
         return 1
     name_of = {Point.generated(*ps).problem: name for name, ps in EXAMPLES.items()}
     rows: dict[tuple[str, str], dict[str, str]] = {}

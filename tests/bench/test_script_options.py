@@ -25,7 +25,9 @@ def options_without_help(source: str) -> list[str]:
     return missing
 
 
-SCRIPTS = sorted((Path(__file__).resolve().parents[2] / "bench").glob("*.py"))
+ROOT = Path(__file__).resolve().parents[2]
+# the scripts, and the options they share (tamp.cli.bench_options)
+SCRIPTS = [*sorted((ROOT / "bench").glob("*.py")), ROOT / "tamp" / "cli" / "bench_options.py"]
 
 
 @pytest.mark.parametrize("script", SCRIPTS, ids=[s.name for s in SCRIPTS])
