@@ -7,6 +7,7 @@ import contextlib
 import json
 import os
 import shutil
+import stat
 import subprocess
 from collections.abc import Iterator
 from pathlib import Path
@@ -252,8 +253,13 @@ def unwritable(request: pytest.FixtureRequest, tmp_path: Path) -> Iterator[Path]
         ["run", "--instance", "{inst}", "--planner", "tamp-htn", "--log", "{out}/log.json"],
         ["evaluate", "--pieces", "1", "--episodes", "1", "-o", "{out}/eval"],
         ["compare", "{suite}", "-o", "{out}/cmp", "--no-progress"],
+        ["render", "-o", "{out}/scene.png"],
+        ["perceive", "-o", "{out}/perceive"],
+        ["motion", "--duration", "0", "--html", "{out}/motion.html"],
+        ["run", "--world", "drake", "--pieces", "1", "--log", "{out}/log.json"],
+        ["run", "--world", "drake", "--pieces", "1", "--record", "{out}/episode.html"],
     ],
-    ids=lambda a: a[0],
+    ids=lambda a: "-".join(x for x in a[:4] if not x.startswith("{"))[:30],
 )
 def test_unwritable_output_is_one_error_before_any_work(
     argv: list[str], unwritable: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
@@ -272,3 +278,96 @@ def test_unwritable_output_is_one_error_before_any_work(
 
 def test_errors_share_one_root() -> None:
     assert issubclass(tio.InputError, TampError) and issubclass(tio.OutputError, TampError)
+
+
+# ----------------------------------------------------------------------------- YAML
+
+
+def _bomb(levels: int, fan: int) -> str:
+    lines = ["a0: &a0 [" + ", ".join(["x"] * fan) + "]"]
+    lines += [f"a{i}: &a{i} [" + ", ".join([f"*a{i - 1}"] * fan) + "]" for i in range(1, levels)]
+    return "\n".join(lines) + "\n"
+
+
+@pytest.mark.parametrize(
+    ("text", "why"),
+    [
+        (_bomb(9, 9), "more than 100000 YAML nodes"),  # 9**9 nodes once expanded
+        ("a: &a [*a]\n", "more than 100000 YAML nodes"),  # recursive: infinite
+        ("a: 1\na: 2\n", "key 'a' appears twice at line 2"),
+        ("x: !!python/object/apply:os.system [echo]\n", "could not determine a constructor"),
+        ("x: \x07\n", "special characters are not allowed"),
+        ("x: " + "[" * 100 + "]" * 100, "nested more than 64 levels"),
+        ("- " * 5000 + "y\n", "nested too deep"),
+        ("x: [unclosed\n", "invalid YAML"),
+        ("x: " + "9" * 5000 + "\n", "invalid YAML"),  # past Python's int-from-text limit
+    ],
+    ids=["alias-bomb", "recursive-alias", "key-twice", "python-tag", "control", "deep-flow",
+         "deep-block", "unclosed", "5000-digits"],
+)  # fmt: skip
+def test_parse_yaml_refuses_hostile_text_in_one_line(text: str, why: str) -> None:
+    with pytest.raises(tio.InputError) as e:
+        tio.parse_yaml(text, "f.yaml")
+    assert why in str(e.value) and str(e.value).startswith("f.yaml: ")
+    assert "\n" not in str(e.value) and e.value.field is None and e.value.source == "f.yaml"
+
+
+def test_parse_yaml_keeps_small_aliases_and_safe_values() -> None:
+    assert tio.parse_yaml("a: &a [1, 2]\nb: *a\n", "f") == {"a": [1, 2], "b": [1, 2]}
+    assert tio.parse_yaml("", "f") is None
+    assert tio.parse_yaml("\ufeffx: 1\n", "f") == {"x": 1}
+
+
+def test_one_input_error_type_and_argument_order() -> None:
+    from tamp.errors import InputError, InstanceError, ScenarioError, SuiteError
+
+    for kind, noun in ((InputError, "field"), (InstanceError, "field"),
+                       (ScenarioError, "scenario key"), (SuiteError, "key")):  # fmt: skip
+        e = kind("a.b", "bad value 3")
+        assert str(e) == f"{noun} 'a.b': bad value 3" and e.source is None
+        located = e.at("x.yaml")
+        assert type(located) is kind and str(located) == f"x.yaml: {noun} 'a.b': bad value 3"
+        assert (located.field, located.detail, located.source) == ("a.b", "bad value 3", "x.yaml")
+        assert located.at("other") is located  # the first source named stays
+    assert tio.InputError is InputError
+    assert str(InputError(None, "is a directory", "d")) == "d: is a directory"
+
+
+# ----------------------------------------------------------------------------- not replaced
+
+
+@pytest.fixture
+def device(tmp_path: Path) -> Path:
+    """A private character device (like /dev/null), so no test risks the system's."""
+    if os.geteuid() != 0:
+        pytest.skip("making a device node needs root")
+    path = tmp_path / "device"
+    os.mknod(path, stat.S_IFCHR | 0o666, os.makedev(1, 3))
+    return path
+
+
+def test_no_output_replaces_a_device_or_a_fifo(device: Path, tmp_path: Path) -> None:
+    fifo = tmp_path / "fifo"
+    os.mkfifo(fifo)
+    for target in (device, fifo):
+        with pytest.raises(tio.OutputError, match="not a regular file"):
+            tio.check_writable(target)
+        with pytest.raises(tio.OutputError, match="not a regular file"):
+            tio.write_atomic(target, "x")
+    assert stat.S_ISCHR(os.lstat(device).st_mode) and stat.S_ISFIFO(os.lstat(fifo).st_mode)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["device", "fifo"]  # no temporary left
+
+
+def test_outputs_under_dev_proc_sys_are_refused() -> None:
+    for path in ("/dev/tamp-test.png", "/proc/tamp-test", "/sys/tamp-test"):
+        with pytest.raises(tio.OutputError, match="pseudo filesystem"):
+            tio.check_writable(path)
+
+
+def test_docs_list_every_scenario_range(repo: Path) -> None:
+    from tamp.sim.scenario import RANGES
+
+    text = (repo / "docs" / "inputs.md").read_text()
+    for key, (lo, hi, _unit) in RANGES.items():
+        row = next((ln for ln in text.splitlines() if ln.startswith("|") and f"{key}`" in ln), "")
+        assert f"{lo:g} .. {hi:g}" in row, (key, row)

@@ -194,7 +194,7 @@ _REJECT: dict[str, str | bytes] = {
     "yaml-recursive-alias": "pieces: &p [*p]\n",
     "yaml-undefined-alias": "pieces: *nothing\n",
     "yaml-deep-flow": "pieces: " + "[" * 200 + "]" * 200 + "\n",
-    "yaml-deep-block": "pieces: " + "- " * 3000 + "x\n",
+    "yaml-deep-block": "pieces:\n" + "- " * 3000 + "x\n",
     "yaml-two-documents": "time_step: 0.004\n---\ntime_step: 0.002\n",
     "yaml-merge-key": "base: &b {width: 64}\ncamera: {<<: *b, height: 48}\n",
     "yaml-unhashable-key": "? [a, b]\n: 1\n",
