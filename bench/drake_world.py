@@ -1,136 +1,78 @@
-"""Seeded episodes in the Drake world: success, wall and simulated time, where the time goes.
+"""Seeded episodes in the Drake world, through the evaluation harness: success, what happened
+physically, where the time went, and predicted against physical insertion success.
 
-    .venv/bin/python bench/drake_world.py --episodes 10 --pieces 10 --seed 0 \
-        -o bench/results/drake-world.md
+    .venv/bin/python bench/drake_world.py                    # bench/results/drake-world.md
+    .venv/bin/python bench/drake_world.py --disturbance 5    # ...-disturbed.md
 
-Each episode builds its DrakeWorld (seeded layout, the instance from the first table look)
-and runs the executive with tamp-htn on the htn encoding. Reported per episode: success,
-wall time, simulated time, the simulation's real-time factor (simulated time over the wall
-time inside the simulator), replans, questions, grasp and insertion failures, and the wall
-time in planning, motion planning, perception (rendering plus the pipeline) and simulation.
-CPU seconds are given beside wall seconds: on a shared machine they are the fairer cost.
+The episodes run as ``tamp evaluate --world drake`` runs them (``tamp.bench.episodes``: one
+resumable run log, ``--jobs`` in parallel), tamp-htn on the htn encoding; each record carries
+the world's own figures (``tamp.bench.drake_figures``), which ``tamp.bench.drake_report``
+turns into the report and its reliability plot.
 """
 
 from __future__ import annotations
 
 import argparse
-import json
-import statistics
-import time
+import shlex
+import sys
+from collections.abc import Sequence
 from pathlib import Path
 
-from tqdm import tqdm
-
+from tamp.bench.drake_report import reliability_plot, report_lines
+from tamp.bench.episodes import EpisodeSpec, run_episodes
 from tamp.bench.machine import machine_line
-from tamp.executive.loop import ExecutiveConfig, run_episode
-from tamp.worlds.drake import DrakeConfig, DrakeWorld
+from tamp.bench.report import write_markdown
+
+RESULTS = Path(__file__).resolve().parent / "results"
 
 
-def one(pieces: int, seed: int, timeout_s: float) -> dict[str, object]:
-    wall0, cpu0 = time.perf_counter(), time.process_time()
-    with DrakeWorld(DrakeConfig(pieces=pieces, seed=seed)) as world:
-        build_s = time.perf_counter() - wall0
-        executive = ExecutiveConfig(planner="tamp-htn", encoding="htn", timeout_s=timeout_s)
-        episode = run_episode(world, executive)
-        s, w = episode.summary, world.stats
-        sim = world.sim.stats
-    return {
-        "seed": seed,
-        "success": s.success,
-        "failure": s.failure,
-        "wall_s": time.perf_counter() - wall0,
-        "cpu_s": time.process_time() - cpu0,
-        "build_s": build_s,
-        "sim_time_s": sim.sim_time,
-        "sim_wall_s": sim.wall_time,
-        "rtf": sim.realtime_factor,
-        "replans": s.replans,
-        "questions": s.questions,
-        "actions": s.actions,
-        "grasp_failures": s.grasp_failures,
-        "insert_failures": s.insert_failures,
-        "planning_s": s.planning_time_s,
-        "motion_s": w.motion_s,
-        "perception_s": w.perception_s + w.render_s,
-        "motion_failures": w.motion_failures,
-        "search_steps": w.search_steps,
-        "sim_cpu_s": sim.cpu_time,
-    }
+def parse(argv: Sequence[str] | None = None) -> argparse.Namespace:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--episodes", type=int, default=10, help="episodes, one seed each (default 10)")
+    p.add_argument("--pieces", type=int, default=10, help="pieces per episode (default 10)")
+    p.add_argument("--seed", type=int, default=0, help="first seed (default 0)")
+    p.add_argument(
+        "--disturbance", type=float, default=0.0,
+        help="push table pieces by up to this many mm (tamp run --disturbance; default 0)",
+    )  # fmt: skip
+    p.add_argument("--jobs", type=int, default=2, help="episodes in parallel (default 2)")
+    p.add_argument(
+        "-o", "--output", type=Path, default=None,
+        help="the run log's folder; the report is FOLDER.md beside it (default "
+        "bench/results/drake-world, or drake-world-disturbed with --disturbance)",
+    )  # fmt: skip
+    p.add_argument("--resume", action="store_true", help="go on with the run log in -o")
+    return p.parse_args(argv)
 
 
-def _median(rows: list[dict[str, object]], key: str) -> float:
-    return statistics.median(float(r[key]) for r in rows)  # type: ignore[arg-type]
-
-
-def report(rows: list[dict[str, object]], args: argparse.Namespace, machine: str) -> str:
-    cpu_rtf = statistics.median(float(r["sim_time_s"]) / float(r["sim_cpu_s"]) for r in rows)  # type: ignore[arg-type]
-    ok = sum(bool(r["success"]) for r in rows)
-    head = (
-        "| seed | ok | wall s | cpu s | sim s | RTF | replans | questions | grasp fail | "
-        "insert fail | planning s | motion s | perception s | simulation s |"
-    )
-    lines = [
-        "# Drake world: seeded episodes",
-        "",
-        f"`.venv/bin/python bench/drake_world.py --episodes {args.episodes} --pieces "
-        f"{args.pieces} --seed {args.seed} -o {args.output}`",
-        "",
-        f"Machine: {machine}. Planner tamp-htn (htn encoding), "
-        f"{args.pieces} pieces per episode, seeds {args.seed}..{args.seed + args.episodes - 1}.",
-        "",
-        f"**{ok} of {len(rows)} episodes succeeded.** Medians over the episodes: "
-        f"{_median(rows, 'wall_s'):.0f} s wall ({_median(rows, 'cpu_s'):.0f} s CPU) per episode, "
-        f"{_median(rows, 'sim_time_s'):.0f} s simulated, the simulation alone at "
-        f"{_median(rows, 'rtf'):.2f}x real time (simulated time over its wall time; "
-        f"{cpu_rtf:.2f}x over its CPU time); "
-        f"{_median(rows, 'search_steps'):.0f} insertion search steps per episode.",
-        "",
-        head,
-        "|" + "---|" * 14,
-    ]
-    for r in rows:
-        lines.append(
-            f"| {r['seed']} | {'yes' if r['success'] else 'no'} | {r['wall_s']:.0f} | "
-            f"{r['cpu_s']:.0f} | {r['sim_time_s']:.0f} | {r['rtf']:.2f} | {r['replans']} | "
-            f"{r['questions']} | {r['grasp_failures']} | {r['insert_failures']} | "
-            f"{r['planning_s']:.1f} | {r['motion_s']:.1f} | {r['perception_s']:.1f} | "
-            f"{r['sim_wall_s']:.0f} |"
+def main(argv: Sequence[str] | None = None) -> int:
+    args = parse(argv)
+    name = "drake-world-disturbed" if args.disturbance > 0 else "drake-world"
+    outdir = args.output or RESULTS / name
+    specs = [
+        EpisodeSpec(
+            args.pieces,
+            seed,
+            "tamp-htn",
+            "htn",
+            world="drake",
+            disturbance=args.disturbance / 1000,
         )
-    lines += ["", "Failures:", ""]
-    lines += [f"- seed {r['seed']}: {r['failure']}" for r in rows if not r["success"]] or ["- none"]
-    lines += ["", "Raw rows (JSON):", "", "```"]
-    lines += [json.dumps(r) for r in rows]
-    lines += ["```", ""]
-    return "\n".join(lines)
-
-
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--episodes", type=int, default=10, help="episodes, one seed each (default 10)")
-    ap.add_argument("--pieces", type=int, default=10, help="pieces per episode (default 10)")
-    ap.add_argument(
-        "--seed", type=int, default=0, help="first seed; episode i uses seed + i (default 0)"
+        for seed in range(args.seed, args.seed + args.episodes)
+    ]
+    run = run_episodes(specs, outdir, args.jobs, resume=args.resume, force=not args.resume)
+    command = "python bench/drake_world.py " + " ".join(shlex.quote(a) for a in sys.argv[1:])
+    title = "Drake world: seeded episodes" + (
+        f", pushes of up to {args.disturbance:g} mm" if args.disturbance > 0 else ""
     )
-    ap.add_argument(
-        "--timeout", type=float, default=60.0, help="seconds per planning call (default 60)"
-    )
-    ap.add_argument(
-        "-o",
-        "--output",
-        type=Path,
-        default=Path("bench/results/drake-world.md"),
-        help="report to write (default bench/results/drake-world.md)",
-    )
-    args = ap.parse_args()
-    rows = []
-    seeds = range(args.seed, args.seed + args.episodes)
-    for seed in tqdm(seeds, desc="episodes", unit="episode"):
-        rows.append(one(args.pieces, seed, args.timeout))
-        tqdm.write(json.dumps(rows[-1]))
-    args.output.parent.mkdir(parents=True, exist_ok=True)
-    args.output.write_text(report(rows, args, machine_line()))
-    print(f"wrote {args.output}")
+    plot = reliability_plot(run.records, outdir.with_name(outdir.name + "-insertions.png"))
+    lines = report_lines(run.records, title, command.strip(), machine_line())
+    lines += ["", f"![predicted against observed insertion success]({plot.name})"]
+    report = outdir.with_suffix(".md")
+    write_markdown(report, lines)
+    print(f"wrote {report} and {plot}")
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

@@ -7,7 +7,7 @@
   so a 0.05 piece fits with room. The tool centre point gripper_tcp is 0.115 beyond the tool
   plate, 0.013 above the finger tips: a 0.03 piece grasped at its middle clears the table.
   Finger pads and pieces have a friction coefficient of 1.0; a 0.05 kg piece (0.49 N) needs
-  only 0.25 N of squeeze per finger, and each finger can push 10 N (its effort limit, which
+  only 0.25 N of squeeze per finger, and each finger can push 25 N (its effort limit, which
   is also the grip: tamp.sim.gripper ramps the set-point past the piece). The pads are rigid
   hydroelastic and the pieces compliant, so a grip is two pressure patches that also resist
   the piece turning about the squeeze axis (a point contact would let it swing).
@@ -86,13 +86,13 @@
     <parent link="gripper_base"/>
     <child link="gripper_left_finger"/>
     <axis xyz="0 1 0"/>
-    <limit lower="0" upper="0.045" velocity="0.1" effort="10" drake:acceleration="1.0"/>
+    <limit lower="0" upper="0.045" velocity="0.1" effort="25" drake:acceleration="1.0"/>
   </joint>
   <joint name="gripper_right" type="prismatic">
     <parent link="gripper_base"/>
     <child link="gripper_right_finger"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="0" upper="0.045" velocity="0.1" effort="10" drake:acceleration="1.0"/>
+    <limit lower="0" upper="0.045" velocity="0.1" effort="25" drake:acceleration="1.0"/>
   </joint>
 
   <transmission name="gripper_left_t">

@@ -75,10 +75,16 @@ class EpisodeSpec:
     # An online policy's budget per decision (None: the policy's default).
     simulations: int | None = None
     decision_s: float | None = None
+    # The Drake world's disturbances (tamp.worlds.drake.Disturbances): pushes of table pieces
+    # by up to ``disturbance`` m after an action with probability ``disturbance_rate``.
+    disturbance: float = 0.0
+    disturbance_rate: float = 0.1
 
     def __post_init__(self) -> None:
         if self.world not in WORLDS:
             raise TampError(f"world: expected one of {', '.join(WORLDS)}, got {self.world!r}")
+        if self.world == "abstract" and self.disturbance > 0.0:
+            raise TampError("disturbance: the abstract world has no table to push pieces on")
         if self.world == "drake":
             default = asdict(FaultConfig(wrong_answer_rate=self.faults.wrong_answer_rate))
             given = [k for k, v in asdict(self.faults).items() if v != default[k]]
@@ -100,6 +106,8 @@ class EpisodeSpec:
         for name in ("simulations", "decision_s"):  # as for world
             if fields[name] is None:
                 del fields[name]
+        if self.disturbance == 0.0:  # as for world
+            del fields["disturbance"], fields["disturbance_rate"]
         digest = hashlib.sha256(json.dumps(fields, sort_keys=True).encode()).hexdigest()
         where = "" if self.world == "abstract" else f"{self.world}:"
         return f"{where}{self.planner}:{self.encoding}-s{self.seed}-{digest[:12]}"
@@ -118,11 +126,13 @@ class EpisodeSpec:
 
 @dataclass(frozen=True)
 class EpisodeRecord:
-    """An episode's spec and summary; ``log`` keeps the full event log of a failed one."""
+    """An episode's spec and summary; ``log`` keeps the full event log of a failed one;
+    ``world`` the Drake world's own figures (``drake_figures``)."""
 
     spec: EpisodeSpec
     summary: EpisodeSummary
     log: dict[str, Any] | None = None
+    world: dict[str, Any] | None = None
 
     @property
     def group(self) -> tuple[str, str, str, str, str]:
@@ -136,13 +146,17 @@ class EpisodeRecord:
             "spec": asdict(self.spec),
             "summary": asdict(self.summary),
             "log": self.log,
+            **({} if self.world is None else {"world": self.world}),
         }
 
     @classmethod
     def from_json(cls, d: dict[str, Any]) -> EpisodeRecord:
         summary = dict(d["summary"])
         summary["replan_reasons"] = tuple(tuple(x) for x in summary["replan_reasons"])
-        return cls(EpisodeSpec.from_json(d["spec"]), EpisodeSummary(**summary), d.get("log"))
+        return cls(
+            EpisodeSpec.from_json(d["spec"]), EpisodeSummary(**summary), d.get("log"),
+            d.get("world"),
+        )  # fmt: skip
 
 
 def default_encoding(planner: str) -> str:
@@ -182,30 +196,36 @@ def run_spec(spec: EpisodeSpec) -> EpisodeRecord:
     name, pieces = (
         (inst.name, inst.n) if inst else (f"drake-n{spec.pieces}-s{spec.seed}", spec.pieces)
     )
+    figures: dict[str, Any] | None = None
     try:
         if inst is None:
-            episode = _drake_episode(spec, config)
+            episode, figures = _drake_episode(spec, config)
         else:
             episode = run_episode(AbstractWorld(inst, spec.seed, spec.faults), config)
     except Exception as e:  # keep the other episodes; the record says what went wrong
         why = f"{type(e).__name__}: {e}"
         episode = _crashed(name, pieces, spec, why, time.perf_counter() - start)
     log = None if episode.summary.success else episode.to_json()
-    return EpisodeRecord(spec, episode.summary, log)
+    return EpisodeRecord(spec, episode.summary, log, figures)
 
 
-def _drake_episode(spec: EpisodeSpec, config: ExecutiveConfig) -> Episode:
+def _drake_episode(spec: EpisodeSpec, config: ExecutiveConfig) -> tuple[Episode, dict[str, Any]]:
     # Imported here: pydrake, the motion layer and perception load only for Drake episodes.
-    from tamp.worlds.drake import DrakeConfig, DrakeWorld
+    from tamp.bench.drake_figures import drake_figures
+    from tamp.worlds.drake import Disturbances, DrakeConfig, DrakeWorld
 
     world_config = DrakeConfig(
         pieces=spec.pieces,
         seed=spec.seed,
         wrong_answer_rate=spec.faults.wrong_answer_rate,
         params=replace(spec.params, feedback_guess=spec.feedback_guess),
+        disturbances=Disturbances(spec.disturbance, spec.disturbance_rate),
     )
+    wall, cpu = time.perf_counter(), time.process_time()
     with DrakeWorld(world_config) as world:
-        return run_episode(world, config)
+        episode = run_episode(world, config)
+        wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+        return episode, drake_figures(world, episode, wall, cpu)
 
 
 def _crashed(name: str, pieces: int, spec: EpisodeSpec, why: str, wall: float) -> Episode:

@@ -15,16 +15,26 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass
 
-from tamp.domain.actions import AssumePose, ObserveTable, Pick, Robot, cavity
+from tamp.domain.actions import (
+    NEUTRAL,
+    SHOW,
+    Action,
+    AssumePose,
+    ObserveTable,
+    Pick,
+    Robot,
+    ShowBlob,
+    cavity,
+)
 from tamp.errors import TampError
 from tamp.sim.insertion import judge
 from tamp.worlds.drake import DrakeConfig, DrakeWorld, kit_and_layout
-from tamp.worlds.drake.touch import PASS_DEPTH
 
 OFFSETS_MM = (0.0, 0.5, 1.0, 2.0, 3.0, 4.0)
 TURNS_DEG = (0.0, 2.0, 5.0, 10.0)
 SHAPES = ("hexagon", "triangle", "cross", "star5")
 """Two convex shapes and two non-convex ones (the cross and a star)."""
+SHOWS = 3
 
 
 @dataclass(frozen=True)
@@ -42,8 +52,8 @@ class Trial:
     sensed_in: bool
     depth_mm: float
     stopped: bool
-    true_in: bool
-    """The piece's bottom really passed the collar by the pass depth (from its true pose)."""
+    true_depth_mm: float
+    """How far the piece's bottom really got past the collar (from its true pose)."""
     sim_s: float
 
     @property
@@ -77,7 +87,16 @@ def sweep_shape(
         picked = world.execute(Pick("d1"))
         if not picked.success:
             raise TampError(f"the sweep could not pick its {shape}: {picked.message}")
-        world.execute(AssumePose(Robot.CATCHER, cavity(shape)))
+        # As an episode would: show the piece (the shows measure where it sits in the hand),
+        # then present the cavity.
+        steps: tuple[Action, ...] = (
+            AssumePose(Robot.PICKER, SHOW), *([ShowBlob("d1")] * SHOWS),
+            AssumePose(Robot.PICKER, NEUTRAL), AssumePose(Robot.CATCHER, cavity(shape)),
+        )  # fmt: skip
+        for step in steps:
+            done = world.execute(step)
+            if not done.success:
+                raise TampError(f"the sweep could not {step}: {done.message}")
         for offset in offsets_mm:
             for turn in turns_deg:
                 t0 = world.sim.time
@@ -87,7 +106,7 @@ def sweep_shape(
                 trial = Trial(
                     shape, offset, turn, record.offset_mm, record.angle_deg, record.tilt_deg,
                     verdict.status.value, push.went_in, 1000 * push.depth, push.stopped,
-                    record.true_depth_mm >= 1000 * PASS_DEPTH, world.sim.time - t0,
+                    record.true_depth_mm, world.sim.time - t0,
                 )  # fmt: skip
                 out.append(trial)
                 if progress is not None:

@@ -76,7 +76,7 @@ def run_drake(args: argparse.Namespace) -> int:
     from tamp.executive.timeline import format_summary, format_timeline
     from tamp.planners.results import PlanResult
     from tamp.replay.page import write_page
-    from tamp.worlds.drake import DrakeConfig, DrakeWorld, ProgressWorld
+    from tamp.worlds.drake import Disturbances, DrakeConfig, DrakeWorld, ProgressWorld
 
     if args.instance is not None:
         raise TampError(
@@ -93,6 +93,7 @@ def run_drake(args: argparse.Namespace) -> int:
         meshcat=args.meshcat,
         record=record,
         params=model_params(args.noise_model, Params()),
+        disturbances=Disturbances(args.disturbance / 1000, args.disturbance_rate),
     )
     executive = ExecutiveConfig(
         planner=planner,

@@ -19,6 +19,7 @@ from tamp.cli.common import (
     add_noise,
     add_planner,
     int_in,
+    millimetres_in,
     names,
     output_path,
     positive,
@@ -31,6 +32,11 @@ from tamp.cli.drake import DRAKE_PLANNER
 from tamp.cli.pomdp import add_budget, decision_budget
 from tamp.errors import TampError
 from tamp.io import check_writable
+from tamp.worlds.disturbances import (
+    DEFAULT_DISTURBANCE,
+    DEFAULT_DISTURBANCE_RATE,
+    MAX_DISTURBANCE,
+)
 
 ABSTRACT_PLANNER = "fast-downward"
 """The abstract world's default planner: satisficing, the thesis's choice for its experiments."""
@@ -77,6 +83,17 @@ def _add_common(p: argparse.ArgumentParser, many: bool) -> None:
     p.add_argument(
         "--pose-softness", type=positive, default=0.1,
         help="width of the pose-error model's rise around the tolerance (default 0.1)",
+    )  # fmt: skip
+    p.add_argument(
+        "--disturbance", type=millimetres_in(1000 * MAX_DISTURBANCE), default=0.0, metavar="MM",
+        help="Drake world only: after an action, with chance --disturbance-rate, push one "
+        "piece on the table by up to MM millimetres in a random direction (the thesis's "
+        f"small displacements; {1000 * DEFAULT_DISTURBANCE:g} is the documented level; "
+        "default 0: none)",
+    )  # fmt: skip
+    p.add_argument(
+        "--disturbance-rate", type=probability, default=DEFAULT_DISTURBANCE_RATE,
+        help=f"chance of a push after each action (default {DEFAULT_DISTURBANCE_RATE:g})",
     )  # fmt: skip
     add_budget(p)
 
@@ -156,6 +173,10 @@ def run_run(args: argparse.Namespace) -> int:
         return run_drake(args)
     if (args.instance is None) == (args.pieces is None):
         raise TampError("give exactly one of --pieces N and --instance FILE")
+    if args.disturbance > 0:
+        raise TampError(
+            "--disturbance applies to --world drake only (the abstract world has no table)"
+        )
     if args.log is not None:
         check_writable(args.log)  # before the episode, not after it
     if args.instance is not None:
@@ -258,22 +279,30 @@ def add_evaluate_parser(subparsers: SubParsers) -> argparse.ArgumentParser:
     return e
 
 
+def _planners(items: list[str]) -> list[tuple[str, str]]:
+    """``NAME[:ENCODING]`` items as (planner, encoding), each checked against the registry."""
+    from tamp.bench.episodes import default_encoding
+    from tamp.planners.registry import get_planner
+
+    out = []
+    for item in items:
+        name, _, encoding = item.partition(":")
+        get_planner(name).check(encoding or default_encoding(name))
+        out.append((name, encoding or default_encoding(name)))
+    return out
+
+
 def run_evaluate(args: argparse.Namespace) -> int:
     from tamp.bench.episode_report import stats_table, summarise, write_report
-    from tamp.bench.episodes import EPISODES_FILE, EpisodeSpec, default_encoding, run_episodes
+    from tamp.bench.episodes import EPISODES_FILE, EpisodeSpec, run_episodes
     from tamp.domain.params import Params
-    from tamp.planners.registry import get_planner
     from tamp.worlds.abstract import FaultConfig
 
     if args.episodes < 1:
         raise TampError(f"--episodes must be at least 1, got {args.episodes}")
     if args.seed + args.episodes - 1 > MAX_SEED:
         raise TampError(f"--seed {args.seed} + --episodes {args.episodes} pass seed {MAX_SEED}")
-    planners = []
-    for item in args.planners:
-        name, _, encoding = item.partition(":")
-        get_planner(name).check(encoding or default_encoding(name))
-        planners.append((name, encoding or default_encoding(name)))
+    planners = _planners(args.planners)
     for guess in args.feedback_guess:
         if guess not in ("ml", "any"):
             raise TampError(f"--feedback-guess: expected ml or any, got {guess!r}")
@@ -303,6 +332,8 @@ def run_evaluate(args: argparse.Namespace) -> int:
             params=params,
             simulations=args.simulations,
             decision_s=args.decision_seconds,
+            disturbance=args.disturbance / 1000,
+            disturbance_rate=args.disturbance_rate,
         )
         for (name, encoding), f, guess in itertools.product(planners, faults, args.feedback_guess)
         for seed in range(args.seed, args.seed + args.episodes)

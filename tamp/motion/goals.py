@@ -13,16 +13,16 @@ import time
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-import numpy.typing as npt
 from pydrake.math import RigidTransform
 from pydrake.multibody.tree import RigidBody
 
+from tamp.arrays import Array, vec
 from tamp.motion import poses
 from tamp.motion.ik import FrameGoal, IkSolver
 from tamp.motion.library import PoseLibrary
 from tamp.motion.model import ENV_MARGIN, ArmModel
 from tamp.motion.poses import Candidate
-from tamp.motion.station_geometry import StationGeometry, vec
+from tamp.motion.station_geometry import StationGeometry
 from tamp.motion.types import (
     CATCHER_POSES,
     PICKER_POSES,
@@ -37,7 +37,6 @@ from tamp.motion.types import (
 )
 from tamp.sim import station as st
 
-Array = npt.NDArray[np.float64]
 Relax = list[tuple[RigidBody, RigidBody, float]]
 
 INSERT_MARGIN = 0.005

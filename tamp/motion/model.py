@@ -24,7 +24,6 @@ from contextlib import contextmanager
 from typing import Any
 
 import numpy as np
-import numpy.typing as npt
 from pydrake.common import Parallelism
 from pydrake.geometry import (
     Box,
@@ -54,13 +53,12 @@ from pydrake.planning import (
     SceneGraphCollisionChecker,
 )
 
+from tamp.arrays import Array, vec
 from tamp.domain.shapes import PIECE_DIAMETER, PIECE_HEIGHT
-from tamp.motion.station_geometry import StationGeometry, vec
+from tamp.motion.station_geometry import StationGeometry
 from tamp.motion.types import Arm, HeldPiece, MotionState
 from tamp.sim import station as st
 from tamp.sim.models import MODELS_DIR, TABLE_TOP_Z, make_parser
-
-Array = npt.NDArray[np.float64]
 
 PIECE_SLOTS = 10
 """Table pieces a planning model can hold (the toy has ten)."""

@@ -29,19 +29,17 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-import numpy.typing as npt
 from pydrake.math import RigidTransform, RotationMatrix
 
+from tamp.arrays import Array, vec
 from tamp.domain import shapes
 from tamp.domain.shapes import PIECE_HEIGHT, get_shape
 from tamp.motion.ik import FrameGoal, IkSolver
 from tamp.motion.model import JOINT_MARGIN, ArmModel, held_pose_in_tcp
-from tamp.motion.station_geometry import StationGeometry, vec
+from tamp.motion.station_geometry import StationGeometry
 from tamp.motion.types import Arm, HeldPiece, MotionState, TablePiece
 from tamp.sim import station as st
 from tamp.sim.models import TABLE_TOP_Z, cavity_poses
-
-Array = npt.NDArray[np.float64]
 
 SHOW_DISTANCE = 0.45
 """The SHOW pose's TCP (the held piece's centre) lies this far (m) from the Kinect along

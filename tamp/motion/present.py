@@ -30,6 +30,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
+from tamp.arrays import Array, vec
 from tamp.sim.poses import PRESENT_CAVITY, Joints
 
 if TYPE_CHECKING:
@@ -52,12 +53,29 @@ FACING = ((-1.2, 1.2), (0.0, 2.0))
 """Bounds on joints 1 and 2 of each arm: the arm faces the table and leans towards it (no
 flipped shoulder reaching over its own base)."""
 
-Array = npt.NDArray[np.float64]
 
+def hidden_by_ball(scenario: Scenario, camera: Sequence[float] | Array) -> frozenset[str]:
+    """Pieces of ``scenario`` that the ball, presenting a cavity at the insertion point,
+    hides from the camera at ``camera``: their line of sight passes within the ball's radius
+    plus a piece's of its centre. Their sight lines are left out of the program; the
+    catcher presents cavities only between table looks, so no episode loses a look."""
+    from tamp.domain.scene import TABLE_TOP_Z
+    from tamp.domain.shapes import PIECE_DIAMETER, PIECE_HEIGHT
+    from tamp.sim.models import COLLAR_DEPTH, SPHERE_RADIUS
+    from tamp.sim.station import INSERTION_NORMAL_W, INSERTION_POINT_W
 
-def vec(values: Sequence[float] | Array) -> Any:
-    """A float vector for pydrake (whose stubs mistype numpy vectors)."""
-    return np.asarray(values, dtype=float)
+    eye = np.asarray(camera, dtype=float)
+    n = np.asarray(INSERTION_NORMAL_W, dtype=float)
+    centre = np.asarray(INSERTION_POINT_W, dtype=float) - (SPHERE_RADIUS - COLLAR_DEPTH) * n
+    hidden = set()
+    for p in scenario.pieces:
+        start = np.array([p.x, p.y, TABLE_TOP_Z + PIECE_HEIGHT])
+        axis = (eye - start) / np.linalg.norm(eye - start)
+        along = float((centre - start) @ axis)
+        miss = float(np.linalg.norm(centre - start - along * axis))
+        if miss < SPHERE_RADIUS + PIECE_DIAMETER / 2:
+            hidden.add(p.label)
+    return frozenset(hidden)
 
 
 def sight_lines(
@@ -65,7 +83,8 @@ def sight_lines(
 ) -> Callable[[MultibodyPlant], None]:
     """A ``before_finalize`` hook that adds, as collision geometry of the world, a cylinder
     from the top of each piece towards the camera position ``camera`` (stopping SIGHT_STOP
-    short of it): an arm clear of these cylinders hides no piece from the camera."""
+    short of it): an arm clear of these cylinders hides no piece from the camera (but those
+    the ball hides anyway, ``hidden_by_ball``)."""
     from pydrake.geometry import Cylinder
     from pydrake.math import RigidTransform, RotationMatrix
     from pydrake.multibody.plant import CoulombFriction
@@ -74,9 +93,12 @@ def sight_lines(
     from tamp.domain.shapes import PIECE_HEIGHT
 
     eye = np.asarray(camera, dtype=float)
+    hidden = hidden_by_ball(scenario, camera)
 
     def add(plant: MultibodyPlant) -> None:
         for p in scenario.pieces:
+            if p.label in hidden:
+                continue
             start = np.array([p.x, p.y, TABLE_TOP_Z + PIECE_HEIGHT + 0.002])
             offset = eye - start
             distance = float(np.linalg.norm(offset))
@@ -225,7 +247,8 @@ def _score(scenario: Scenario, solutions: list[tuple[Joints, Joints]]) -> list[C
         return int(np.isin(label, bodies).sum())
 
     neutral = render_station(station).label
-    base = {k: pixels(neutral, v) for k, v in station.pieces.items()}
+    hidden = hidden_by_ball(scenario, camera_position())
+    base = {k: pixels(neutral, v) for k, v in station.pieces.items() if k not in hidden}
     out = []
     for picker, catcher in solutions:
         label = render_station(station, (picker, catcher)).label
@@ -233,7 +256,7 @@ def _score(scenario: Scenario, solutions: list[tuple[Joints, Joints]]) -> list[C
             Candidate(
                 picker=picker,
                 catcher=catcher,
-                piece_visibility=min(pixels(label, v) / base[k] for k, v in station.pieces.items()),
+                piece_visibility=min(pixels(label, station.pieces[k]) / n for k, n in base.items()),
                 picker_pixels=pixels(label, station.picker),
                 gripper_pixels=pixels(label, station.picker_gripper),
                 catcher_pixels=pixels(label, station.catcher),

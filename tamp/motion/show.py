@@ -18,11 +18,11 @@ from typing import Any
 
 import numpy as np
 
+from tamp.arrays import vec
 from tamp.domain.shapes import SHAPE_IDS
 from tamp.errors import TampError
 from tamp.io import write_atomic
 from tamp.motion.model import held_pose_in_tcp
-from tamp.motion.station_geometry import vec
 from tamp.motion.types import Arm, HeldPiece, Motion, MotionState, PoseKind
 from tamp.sim import station as st
 from tamp.sim.scenario import CameraParams, MeshcatConfig, PiecePose, Scenario

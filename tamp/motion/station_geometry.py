@@ -4,27 +4,19 @@ and follow: one bare station (``tamp.sim.station``, no pieces, no camera) built 
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
 from typing import Any
 
-import numpy as np
-import numpy.typing as npt
 from pydrake.geometry import Shape
 from pydrake.math import RigidTransform
 from pydrake.multibody.tree import ModelInstanceIndex, RigidBody
 
+from tamp.arrays import vec
 from tamp.motion.types import MotionState
 from tamp.sim import station as st
 from tamp.sim.scenario import CameraParams, Scenario
-
-Array = npt.NDArray[np.float64]
-
-
-def vec(values: Iterable[float] | Array) -> Any:
-    """A float vector for pydrake (whose stubs mistype numpy vectors)."""
-    return np.asarray(list(values) if not isinstance(values, np.ndarray) else values, float)
 
 
 @dataclass(frozen=True)

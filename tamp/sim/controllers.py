@@ -33,7 +33,6 @@ from enum import StrEnum
 from typing import Any
 
 import numpy as np
-import numpy.typing as npt
 from pydrake.math import RigidTransform
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import (
@@ -47,10 +46,9 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial, Trajectory
 
+from tamp.arrays import Array, vec
 from tamp.errors import TampError
 from tamp.sim.models import MODELS_DIR, make_parser
-
-Array = npt.NDArray[np.float64]
 
 ARM_JOINTS = 7
 BANDWIDTH = 30.0
@@ -76,11 +74,6 @@ class Control(StrEnum):
     """PD actuators in the plant (implicit) plus an inverse-dynamics feed-forward."""
     INVERSE_DYNAMICS = "inverse_dynamics"
     """Drake's InverseDynamicsController (explicit computed torque)."""
-
-
-def vec(values: Any) -> Any:
-    """A float vector for pydrake (whose stubs mistype numpy vectors)."""
-    return np.asarray(values, dtype=float)
 
 
 class ArmModel:

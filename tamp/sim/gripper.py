@@ -5,8 +5,8 @@ Each finger is a PD-controlled actuator in the plant (implicit, so stiff contact
 step stays stable) whose set-point ramps at ``FINGER_SPEED`` (the URDF's 0.1 m/s) to the
 commanded opening. ``close`` ramps towards fully closed: the fingers meet the piece at
 0.1 m/s, the ramp runs on, and the servo's force (``FINGER_KP`` times the lag) saturates at
-the finger's effort limit, ``GRIP_FORCE`` = 10 N from gripper.urdf: the grip is the same
-for every piece, whatever its width. With the pads' friction of 1.0 that holds forty times
+the finger's effort limit, ``GRIP_FORCE`` = 25 N from gripper.urdf: the grip is the same
+for every piece, whatever its width. With the pads' friction of 1.0 that holds a hundred times
 a piece's weight, and the pressure patches of the hydroelastic pads resist the piece turning
 about the squeeze axis. A coupler constraint keeps the fingers symmetric about the TCP (one
 mechanism, as in a real parallel gripper): a piece gripped off its squeeze centre is pushed
@@ -27,17 +27,17 @@ from pydrake.systems.framework import Context, DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
-from tamp.sim.controllers import vec
+from tamp.arrays import vec
 
 FINGERS = ("gripper_left", "gripper_right")
 FINGER_BODIES = ("gripper_left_finger", "gripper_right_finger")
 FINGER_SPEED = 0.1
 """m/s of the set-point ramp."""
-FINGER_KP = 2000.0
+FINGER_KP = 5000.0
 """N/m: the servo's spring (5 mm of lag already saturates it)."""
 FINGER_KD = 20.0
 """N s/m: its damper (the 30 g finger is overdamped)."""
-GRIP_FORCE = 10.0
+GRIP_FORCE = 25.0
 """N per finger: the effort limit of the finger actuators in gripper.urdf."""
 CLOSED = 0.0
 OPEN_MAX = 0.045

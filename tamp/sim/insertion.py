@@ -36,15 +36,13 @@ from functools import cache
 from typing import Any
 
 import numpy as np
-import numpy.typing as npt
 from pydrake.math import RigidTransform
 from shapely import affinity
 from shapely.geometry import MultiPolygon, Polygon
 from shapely.ops import unary_union
 
+from tamp.arrays import Array
 from tamp.domain.shapes import CAVITY_SCALE, PIECE_HEIGHT, get_shape
-
-Array = npt.NDArray[np.float64]
 
 MAX_STANDOFF = 0.03
 """m: the piece's lowest point may be this far outside the tangent plane when released (the

@@ -24,6 +24,7 @@ import pydrake
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 
+from tamp.arrays import Array
 from tamp.domain.scene import TABLE_TOP_Z, TABLE_X, TABLE_Y
 from tamp.domain.shapes import CAVITY_SCALE, PIECE_HEIGHT, PIECE_MASS, SHAPES, Shape
 
@@ -81,8 +82,6 @@ patch does not switch on and off from one step to the next (chatter)."""
 PIECE_DISSIPATION = 50.0
 """s/m: Hunt-Crossley dissipation of the pieces; 10 left a resting piece rocking in a limit
 cycle at a 4 ms step, 50 brings it to rest within a few steps."""
-
-Array = npt.NDArray[np.float64]
 
 
 def configure_parser(parser: Parser) -> Parser:

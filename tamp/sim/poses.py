@@ -20,10 +20,14 @@ from types import MappingProxyType
 
 Joints = tuple[float, ...]
 
-NEUTRAL_PICKER: Joints = (0.0, -0.6, 0.0, 2.4, 0.0, 0.8, 0.0)
-"""The same as ``tamp.sim.station.NEUTRAL_PICKER`` (repeated so this module needs no pydrake
-to import; a test keeps them equal)."""
-NEUTRAL_CATCHER: Joints = (0.0, -0.6, 0.0, 2.4, 0.0, 0.8, 0.0)
+Joints7 = tuple[float, float, float, float, float, float, float]
+NEUTRAL_PICKER: Joints7 = (0.0, -0.6, 0.0, 2.4, 0.0, 0.8, 0.0)
+"""Picker neutral pose: upper arm leaning back, forearm folded forward, the gripper above the
+front of its own base plate (TCP at about (0.34, 0.14, 1.37)): outside the camera's view.
+The start pose of ``tamp.sim.station`` (which imports it from here: this module is plain
+data, it imports no pydrake)."""
+NEUTRAL_CATCHER: Joints7 = (0.0, -0.6, 0.0, 2.4, 0.0, 0.8, 0.0)
+"""Catcher neutral pose: the mirror image of the picker's across the table."""
 
 PRESENT_CAVITY = "trapezoid"
 """The cavity the catcher turns towards the picker in the ``present`` pose."""

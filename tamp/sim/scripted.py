@@ -23,11 +23,11 @@ from pydrake.multibody.inverse_kinematics import InverseKinematics
 from pydrake.solvers import Solve
 from pydrake.trajectories import PiecewisePolynomial
 
+from tamp.arrays import vec
 from tamp.domain.scene import TABLE_TOP_Z
 from tamp.domain.shapes import PIECE_HEIGHT, squeeze_angle
 from tamp.errors import TampError
 from tamp.sim import station as st
-from tamp.sim.controllers import vec
 from tamp.sim.scenario import CameraParams, Scenario
 
 GRASP_Z = TABLE_TOP_Z + PIECE_HEIGHT / 2 + st.PIECE_CLEARANCE

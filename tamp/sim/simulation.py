@@ -43,9 +43,10 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.trajectories import Trajectory
 
+from tamp.arrays import vec
 from tamp.errors import TampError
 from tamp.sim import station as st
-from tamp.sim.controllers import ArmController, ArmModel, Control, Reference, arm_gains, vec
+from tamp.sim.controllers import ArmController, ArmModel, Control, Reference, arm_gains
 from tamp.sim.controllers import set_pd_gains as set_arm_gains
 from tamp.sim.gripper import CLOSED, ContactWatch, GripperController, set_finger_gains
 from tamp.sim.models import SHELL_INNER_RADIUS

@@ -40,6 +40,7 @@ from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import Joint, ModelInstanceIndex, RigidBody
 from pydrake.systems.framework import Context
 
+from tamp.arrays import Array
 from tamp.domain.shapes import PIECE_DIAMETER, PIECE_HEIGHT
 from tamp.errors import TampError
 
@@ -53,8 +54,6 @@ CHECK_PERIOD = 0.02
 """s of simulated time between two checks."""
 PIECE_RADIUS = math.hypot(PIECE_DIAMETER / 2, PIECE_HEIGHT / 2)
 """A piece's bounding sphere about its centroid."""
-
-Array = npt.NDArray[np.float64]
 
 
 @dataclass(frozen=True)

@@ -47,6 +47,7 @@ from pydrake.visualization import AddFrameTriadIllustration
 from tamp.domain.scene import TABLE_TOP_Z
 from tamp.domain.shapes import PIECE_HEIGHT
 from tamp.sim.models import MODELS_DIR, make_parser
+from tamp.sim.poses import NEUTRAL_CATCHER, NEUTRAL_PICKER
 from tamp.sim.scenario import CameraParams, PiecePose, Scenario
 
 SCENE_DIRECTIVES = MODELS_DIR / "scene.dmd.yaml"
@@ -54,11 +55,6 @@ RENDERER = "tamp_vtk"
 PIECE_CLEARANCE = 0.001
 """Pieces start this far above the table top, so the neutral scene has no contact at all."""
 
-NEUTRAL_PICKER = (0.0, -0.6, 0.0, 2.4, 0.0, 0.8, 0.0)
-"""Picker neutral pose: upper arm leaning back, forearm folded forward, the gripper above the
-front of its own base plate (TCP at about (0.34, 0.14, 1.37)): outside the camera's view."""
-NEUTRAL_CATCHER = (0.0, -0.6, 0.0, 2.4, 0.0, 0.8, 0.0)
-"""Catcher neutral pose: the mirror image of the picker's across the table."""
 GRIPPER_OPEN = (0.035, 0.035)
 """Finger positions (distance of each pad from the centre line) in the neutral pose."""
 

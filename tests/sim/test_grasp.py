@@ -13,11 +13,11 @@ import numpy as np
 import pytest
 from pydrake.math import RigidTransform, RollPitchYaw
 
+from tamp.arrays import vec
 from tamp.domain.scene import TABLE_TOP_Z
 from tamp.domain.shapes import PIECE_HEIGHT, SHAPE_IDS
 from tamp.errors import TampError
 from tamp.sim import station as st
-from tamp.sim.controllers import vec
 from tamp.sim.scenario import CameraParams, PiecePose, Scenario, default_scenario
 from tamp.sim.scripted import (
     GRASP_Z,

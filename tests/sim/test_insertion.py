@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 
+from tamp.arrays import vec
 from tamp.domain.shapes import SHAPE_IDS, get_shape
 from tamp.sim import station as st
-from tamp.sim.controllers import vec
 from tamp.sim.insertion import (
     MAX_STANDOFF,
     InsertionStatus,

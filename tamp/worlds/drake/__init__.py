@@ -31,14 +31,8 @@ planning ``Instance`` from what perception saw, with no truth in it. The simulat
 disturbances); ``tests/worlds/test_drake_truth.py`` checks that nothing else reads it.
 """
 
-from tamp.worlds.drake.config import (
-    DEFAULT_DISTURBANCE,
-    DEFAULT_DISTURBANCE_RATE,
-    Disturbances,
-    DrakeConfig,
-    DrakeStats,
-    kit_and_layout,
-)
+from tamp.worlds.disturbances import DEFAULT_DISTURBANCE, DEFAULT_DISTURBANCE_RATE, Disturbances
+from tamp.worlds.drake.config import DrakeConfig, DrakeStats, kit_and_layout
 from tamp.worlds.drake.progress import ProgressWorld
 from tamp.worlds.drake.touch import search_shifts
 from tamp.worlds.drake.user import Asker

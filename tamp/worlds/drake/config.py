@@ -3,7 +3,6 @@ simulation and the disturbances; and the figures an episode reports."""
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -15,49 +14,13 @@ from tamp.errors import TampError
 from tamp.motion.cache import DEFAULT_CACHE_DIR
 from tamp.perception.camera import KinectNoise
 from tamp.sim.scenario import PiecePose
+from tamp.worlds.disturbances import Disturbances
 
 LAYOUT_XS = (0.70, 0.85)
 LAYOUT_YS = (-0.20, -0.05, 0.10, 0.25, 0.40)
 """The table slots (m): two rows of five inside the picker's top-down reach, as the default
 scenario's; a seeded episode puts its pieces on seeded slots with a seeded jitter and yaw."""
 LAYOUT_JITTER = 0.015
-MAX_DISTURBANCE = 0.02
-"""m: the largest push a disturbance may give a piece (beyond it, a push is a new layout)."""
-DEFAULT_DISTURBANCE = 0.005
-"""m: the documented default level of ``--disturbance``: pushes of up to 5 mm, the thesis's
-"small displacements"."""
-DEFAULT_DISTURBANCE_RATE = 0.1
-"""Chance, after each action, that a disturbance pushes one piece on the table."""
-
-
-@dataclass(frozen=True)
-class Disturbances:
-    """What the world does to itself between actions, seeded (the thesis's small
-    displacements): after each action, with probability ``rate``, one piece on the table is
-    pushed by up to ``push`` metres in a random direction; the table's friction against the
-    pieces is drawn once per episode from ``friction`` (low, high)."""
-
-    push: float = 0.0
-    rate: float = DEFAULT_DISTURBANCE_RATE
-    friction: tuple[float, float] | None = None
-
-    def __post_init__(self) -> None:
-        if not (math.isfinite(self.push) and 0.0 <= self.push <= MAX_DISTURBANCE):
-            raise TampError(
-                f"disturbance: push must lie in [0, {MAX_DISTURBANCE}] m, got {self.push}"
-            )
-        if not (math.isfinite(self.rate) and 0.0 <= self.rate <= 1.0):
-            raise TampError(f"disturbance: rate must lie in [0, 1], got {self.rate}")
-        if self.friction is not None:
-            lo, hi = self.friction
-            if not (math.isfinite(lo) and math.isfinite(hi) and 0.2 <= lo <= hi <= 2.0):
-                raise TampError(
-                    f"disturbance: friction must be a range within [0.2, 2.0], got {self.friction}"
-                )
-
-    @property
-    def active(self) -> bool:
-        return (self.push > 0.0 and self.rate > 0.0) or self.friction is not None
 
 
 @dataclass(frozen=True)

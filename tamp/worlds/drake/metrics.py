@@ -17,7 +17,7 @@ from pydrake.math import RigidTransform
 from tamp.domain.scene import TABLE_TOP_Z
 from tamp.domain.shapes import PIECE_HEIGHT, get_shape
 from tamp.sim.truth import GroundTruth
-from tamp.worlds.drake.config import Disturbances
+from tamp.worlds.disturbances import Disturbances
 from tamp.worlds.drake.touch import Search
 
 ON_TABLE = 0.01

@@ -30,14 +30,12 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-import numpy.typing as npt
 from pydrake.trajectories import PiecewisePolynomial
 
+from tamp.arrays import Array
 from tamp.motion.model import ArmModel
 from tamp.motion.poses import INSERT_STANDOFF
 from tamp.sim.simulation import SimStation
-
-Array = npt.NDArray[np.float64]
 
 PUSH_DEPTH = 0.009
 """m below the collar the push aims the piece's bottom at (the finger tips stay 3 mm above
@@ -47,8 +45,9 @@ PASS_DEPTH = 0.008
 PARTIAL_DEPTH = 0.002
 PUSH_SPEED = 0.08
 """m/s along the axis."""
-FORCE_LIMIT = 5.0
-"""N: the push presses no harder (ten times the piece's weight; the grip holds 20 N)."""
+FORCE_LIMIT = 2.5
+"""N: the push presses no harder (five times the piece's weight; the grip holds 20 N). 5 N
+squeezed triangles 0.3 mm off the oracle's fit through their holes (bench/results/insertion.md)."""
 STALL = 2e-4
 """m: less progress than this in one check (20 ms) is standing still."""
 PUSH_SETTLE = 0.06

@@ -30,6 +30,7 @@ from tamp.domain.actions import (
 from tamp.domain.bounds import MIN_SIMILARITY
 from tamp.domain.instance import Blob, Instance, ShapeRef
 from tamp.domain.observations import Outcome, TableObservation
+from tamp.domain.precision import DECIMALS
 from tamp.domain.shapes import PIECE_MASS, get_shape
 from tamp.errors import TampError
 from tamp.motion.model import held_pose_in_tcp
@@ -59,7 +60,6 @@ from tamp.worlds.drake.touch import Push, Search, Toucher
 from tamp.worlds.drake.tracking import Tracked, assign
 from tamp.worlds.drake.user import Asker, SimulatedUser
 
-_DECIMALS = 6
 _FINE_KINDS = frozenset({PoseKind.GRASP, PoseKind.PRE_INSERT, PoseKind.INSERT})
 SHOW_CORRECTION = 0.0
 """Weight of the show's rotation in correcting the planned grasp before an insertion. Off:
@@ -190,7 +190,7 @@ class DrakeWorld:
             point = resting_point(b)
             self._blobs[blob_id].seen.append(point)
             self._blobs[blob_id].best = b
-            out.append((blob_id, tuple(round(v, _DECIMALS) for v in point)))
+            out.append((blob_id, tuple(round(v, DECIMALS) for v in point)))
         out.sort(key=lambda item: list(self._blobs).index(item[0]))
         return TableObservation(tuple((k, (p[0], p[1], p[2])) for k, p in out))
 
@@ -286,7 +286,7 @@ class DrakeWorld:
             self._shows.append(view.blob)
             X_TW = self.sim.tcp_pose().inverse()
             self._offsets.append(np.asarray(X_TW.multiply(np.asarray(view.blob.centroid))))
-        similarity = tuple((s, round(_similarity(v), _DECIMALS)) for s, v in outcome.similarity)
+        similarity = tuple((s, round(_similarity(v), DECIMALS)) for s, v in outcome.similarity)
         return replace(outcome, rotation_deg=round(outcome.rotation_deg, 4), similarity=similarity)
 
     def _insert(self, blob: str, shape: str) -> Outcome:
@@ -509,7 +509,7 @@ class DrakeWorld:
 
 
 def _similarity(v: float) -> float:
-    return float(min(1.0, max(MIN_SIMILARITY * 10, round(v, _DECIMALS))))
+    return float(min(1.0, max(MIN_SIMILARITY * 10, round(v, DECIMALS))))
 
 
 def _joints(q: np.ndarray) -> tuple[float, float, float, float, float, float, float]:

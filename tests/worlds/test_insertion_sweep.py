@@ -1,0 +1,39 @@
+"""bench/results/insertion.json cannot go stale: the first pushes of its first shape, rerun
+with the sweep's own code, feel the same (in or jammed, depth) and the oracle judges the same.
+Physics, not timing: no wall time is compared."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from tamp.bench.insertion_sweep import sweep_shape
+
+RESULTS = Path(__file__).resolve().parents[2] / "bench" / "results" / "insertion.json"
+
+
+@pytest.mark.slow
+def test_the_first_committed_pushes_rerun() -> None:
+    rows = json.loads(RESULTS.read_text())["trials"]
+    shape = rows[0]["shape"]
+    first = [r for r in rows if r["shape"] == shape and r["offset_mm"] == rows[0]["offset_mm"]]
+    turns = tuple(r["turn_deg"] for r in first[:2])
+    fresh = sweep_shape(shape, (rows[0]["offset_mm"],), turns)
+    for committed, trial in zip(first, fresh, strict=False):
+        assert (trial.turn_deg, trial.sensed_in, trial.judged) == (
+            committed["turn_deg"], committed["sensed_in"], committed["judged"],
+        )  # fmt: skip
+        assert trial.depth_mm == pytest.approx(committed["depth_mm"], abs=0.3)
+
+
+def test_the_committed_sweep_meets_its_agreement() -> None:
+    # What the issue asked of physical insertion: at least 95% agreement with the outlines over
+    # offsets 0 to 4 mm and turns 0 to 10 degrees, four shapes, two of them non-convex.
+    rows = json.loads(RESULTS.read_text())["trials"]
+    shapes = {r["shape"] for r in rows}
+    assert len(shapes) >= 4 and {"cross", "star5"} & shapes
+    assert max(r["offset_mm"] for r in rows) >= 4.0 and max(r["turn_deg"] for r in rows) >= 10.0
+    agree = sum(r["agrees"] for r in rows) / len(rows)
+    assert agree >= 0.95, agree
