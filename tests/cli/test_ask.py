@@ -103,19 +103,18 @@ def test_dev_null_and_a_closed_stdin_are_one_error_line() -> None:
 
 @pytest.mark.slow
 def test_run_drake_ask_with_no_input_is_one_line_and_exit_2(tmp_path: Path) -> None:
-    """The whole command: standard input ends before the first question is answered."""
-    argv = ["run", "--world", "drake", "--pieces", "2", "--ask", "--quiet", "--seed", "3",
+    """The whole command: standard input ends before the first question is answered. Ten
+    pieces share colours, so the plan asks (six questions per episode in
+    bench/results/drake-world.md); the episode ends at the first, writing nothing."""
+    argv = ["run", "--world", "drake", "--pieces", "10", "--ask", "--quiet",
             "--log", str(tmp_path / "log.json"), "--record", str(tmp_path / "r.html")]  # fmt: skip
     result = subprocess.run(
         [sys.executable, "-m", "tamp", *argv], stdin=subprocess.DEVNULL,
-        capture_output=True, text=True, timeout=900, cwd=tmp_path,
+        capture_output=True, text=True, timeout=1200, cwd=tmp_path,
     )  # fmt: skip
-    asked = "Which shape is" in result.stdout
-    if not asked:  # the plan never asked: the episode ran without the person
-        assert result.returncode in (0, 1), result.stderr
-        pytest.skip("this episode's plan asks no question")
+    assert "Which shape is" in result.stdout, result.stderr[-2000:]
     lines = [ln for ln in result.stderr.splitlines() if ln.strip() and "INFO:drake" not in ln]
-    assert result.returncode == 2, result.stderr
-    assert lines[-1].startswith("tamp run: error: --ask: standard input ended"), lines
+    assert result.returncode == 2, result.stderr[-2000:]
+    assert lines[-1].startswith("tamp run: error: --ask: standard input ended"), lines[-3:]
     assert "Traceback" not in result.stderr
-    assert not (tmp_path / "log.json").exists() and not (tmp_path / "r.html").exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == []  # no log, no replay, no temporary
