@@ -26,7 +26,9 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from unified_planning.model import Parameter
 from unified_planning.model.htn import HierarchicalProblem, Method, Task
+from unified_planning.model.types import Type
 
 from tamp.domain.instance import Instance
 from tamp.encodings.classical import Vocabulary, build_domain
@@ -153,25 +155,13 @@ def _handle_methods(t: _Tasks) -> None:
         "c2": ty["context"], "m": ty["mlevel"], "o": ty["pose"],
     }  # fmt: skip
 
-    m = Method("handle_direct", **step_params)
-    d, s, st, c, c2, ml, pose = (m.parameter(n) for n in step_params)
-    m.set_task(t.handle, d)
-    m.add_precondition(f["ctx"](c))
-    m.add_precondition(f["can_insert"](st))
-    _step_preconditions(m, f, d, s, st, c, c2, ml, pose)
-    _sub(m, t.confident, d)
+    m, (d, s, st, c, c2, ml, pose) = _step_method(t, "handle_direct", step_params, "can_insert")
     _sub(m, t.put, picker, neutral)
     _sub(m, t.put, catcher, pose)
     _sub(m, t.act("insert"), d, s, st, c, c2, ml, pose)
     _add_ordered(t.problem, m)
 
-    m = Method("handle_ask", **step_params)
-    d, s, st, c, c2, ml, pose = (m.parameter(n) for n in step_params)
-    m.set_task(t.handle, d)
-    m.add_precondition(f["ctx"](c))
-    m.add_precondition(f["can_ask"](st))
-    _step_preconditions(m, f, d, s, st, c, c2, ml, pose)
-    _sub(m, t.confident, d)
+    m, (d, s, st, c, c2, ml, pose) = _step_method(t, "handle_ask", step_params, "can_ask")
     _sub(m, t.put, picker, o["show"])
     _sub(m, t.act("receive_feedback"), d, s, st, c, c2)
     _sub(m, t.put, picker, neutral)
@@ -190,6 +180,22 @@ def _handle_methods(t: _Tasks) -> None:
     _sub(m, t.put, catcher, pose)
     _sub(m, t.act("insert_committed"), d, s, ml, pose)
     _add_ordered(t.problem, m)
+
+
+def _step_method(
+    t: _Tasks, name: str, params: dict[str, Type], can: str
+) -> tuple[Method, tuple[Parameter, ...]]:
+    """A handle(d) method over a step of the belief graph that ``can`` allows (can_insert,
+    can_ask), its preconditions and its first subtask, confident(d); and its parameters."""
+    f = t.v.fluents
+    m = Method(name, **params)
+    d, s, st, c, c2, ml, pose = (m.parameter(n) for n in params)
+    m.set_task(t.handle, d)
+    m.add_precondition(f["ctx"](c))
+    m.add_precondition(f[can](st))
+    _step_preconditions(m, f, d, s, st, c, c2, ml, pose)
+    _sub(m, t.confident, d)
+    return m, (d, s, st, c, c2, ml, pose)
 
 
 def _insert_one_methods(t: _Tasks, inst: Instance) -> dict[str, Task]:

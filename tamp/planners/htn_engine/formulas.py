@@ -21,35 +21,31 @@ MAX_DISJUNCTS = 4096
 
 
 def and_(items: list[Formula]) -> Formula:
-    out: list[Formula] = []
-    for f in items:
-        if f is True:
-            continue
-        if f is False:
-            return False
-        if isinstance(f, tuple) and f[0] == "&":
-            out.extend(f[1])
-        else:
-            out.append(f)
-    if not out:
-        return True
-    return out[0] if len(out) == 1 else ("&", tuple(out))
+    """The conjunction of ``items``, flattened: True operands drop out, a False one decides."""
+    return _join("&", True, items)
 
 
 def or_(items: list[Formula]) -> Formula:
+    """The disjunction of ``items``, flattened: False operands drop out, a True one decides."""
+    return _join("|", False, items)
+
+
+def _join(op: str, unit: bool, items: list[Formula]) -> Formula:
+    """``op`` ("&" or "|") over ``items``: ``unit`` (True for "&") drops out, its negation
+    decides at once, and nested operands of ``op`` are spliced in."""
     out: list[Formula] = []
     for f in items:
-        if f is False:
+        if f is unit:
             continue
-        if f is True:
-            return True
-        if isinstance(f, tuple) and f[0] == "|":
+        if f is (not unit):
+            return not unit
+        if isinstance(f, tuple) and f[0] == op:
             out.extend(f[1])
         else:
             out.append(f)
     if not out:
-        return False
-    return out[0] if len(out) == 1 else ("|", tuple(out))
+        return unit
+    return out[0] if len(out) == 1 else (op, tuple(out))
 
 
 def neg(f: Formula) -> Formula:
