@@ -125,8 +125,6 @@ MAX_FUNCTION_LINES = 80
 # not grow, and goes (this list only shrinks) once its unit is split; nothing else may be
 # over. Keep it in step with the code: a unit split is a line deleted here.
 OVERSIZED: dict[str, tuple[str, int]] = {
-    "tamp/bench/suite.py:parse_suite": ("reliability", 90),
-    "tamp/cli/compare.py:configure_parser": ("reliability", 82),
     "tamp/motion/show.py:show_motion": ("lead", 84),
 }
 

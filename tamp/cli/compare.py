@@ -9,7 +9,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from tamp.cli.common import EXIT_FAILED, EXIT_OK, SubParsers
+from tamp.cli.common import EXIT_FAILED, EXIT_OK, SubParsers, output_path
 
 if TYPE_CHECKING:
     from tamp.bench.experiment import Settings
@@ -34,6 +34,12 @@ def add_parsers(sub: SubParsers) -> None:
 
 
 def configure_parser(p: argparse.ArgumentParser) -> None:
+    """The suite and what to run of it, then how and where the runs execute."""
+    _add_selection(p)
+    _add_execution(p)
+
+
+def _add_selection(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "suite", type=Path, metavar="SUITE", help="suite file (YAML), e.g. bench/suites/smoke.yaml"
     )
@@ -64,6 +70,9 @@ def configure_parser(p: argparse.ArgumentParser) -> None:
         metavar="MB",
         help="address-space limit per run in MB (default: the suite's, else none)",
     )
+
+
+def _add_execution(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--jobs",
         type=int,
@@ -75,7 +84,7 @@ def configure_parser(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "-o",
         "--output",
-        type=Path,
+        type=output_path,
         required=True,
         metavar="OUTDIR",
         help="output directory (created; must be empty unless --resume or --force)",
@@ -105,9 +114,9 @@ def configure_parser(p: argparse.ArgumentParser) -> None:
         "--isolation",
         choices=("auto", "fork", "subprocess"),
         default="auto",
-        help="how each run is isolated: fork a child (runner.solve), a fresh "
-        "'python -m tamp.planners.isolation', or auto (subprocess inside daemonic workers such "
-        "as Dask's, fork elsewhere; default)",
+        help="how each run is isolated: fork a child (runner.solve), a fresh Python "
+        "subprocess, or auto (subprocess inside daemonic workers such as Dask's, fork "
+        "elsewhere; default)",
     )
     p.add_argument(
         "--strict",
