@@ -91,6 +91,11 @@ def add_parsers(sub: SubParsers) -> None:
         "--examples", action="store_true",
         help="write the five example problems instead of one instance (make domains)",
     )  # fmt: skip
+    e.add_argument(
+        "--rddl", action="store_true",
+        help="write domain.rddl and instance.rddl instead (the real-cost classical encoding, "
+        "grounded, with Bernoulli grasp failures; for pyRDDLGym and IPPC planners)",
+    )  # fmt: skip
     e.set_defaults(run=run_export)
 
     n = sub.add_parser(
@@ -184,9 +189,16 @@ def run_export(args: argparse.Namespace) -> int:
 
     if args.examples == (args.instance is not None):
         raise TampError("give exactly one of INSTANCE and --examples")
-    files = write_examples(args.output) if args.examples else export(
-        load(args.instance), args.output, args.costs
-    )  # fmt: skip
+    if args.rddl:
+        from tamp.encodings.rddl import export_rddl, write_rddl_examples
+
+        files = write_rddl_examples(args.output) if args.examples else export_rddl(
+            load(args.instance), args.output
+        )  # fmt: skip
+    else:
+        files = write_examples(args.output) if args.examples else export(
+            load(args.instance), args.output, args.costs
+        )  # fmt: skip
     for f in files:
         print(f"wrote {f}")
     return EXIT_OK
