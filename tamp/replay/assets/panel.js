@@ -98,7 +98,8 @@
       (epsMax === null ? "" : `; eps &le; ${num("eps_max", epsMax, "p")} to pick / insert`) +
       (b.holding ? `; holding <b data-field="holding">${esc(b.holding)}</b>` : "") + `</div>`;
     let rows = "<tr><th>blob</th><th>shape</th><th>eta</th><th>S / P(match)</th></tr>";
-    for (const id of Object.keys(b.blobs).sort(blobOrder)) {
+    const held = (id) => (id === b.holding ? 0 : 1);  // the held blob first
+    for (const id of Object.keys(b.blobs).sort((x, y) => held(x) - held(y) || blobOrder(x, y))) {
       const x = b.blobs[id];
       const shapes = Object.keys(x.similarity).map((s) =>
         `<span class="tamp-shape" data-shape="${esc(s)}">${esc(s)} ` +
@@ -114,6 +115,23 @@
         `<td colspan="3" data-field="inserted">inserted</td></tr>`;
     }
     $("tamp-blobs").innerHTML = rows;
+    $("tamp-belief").scrollTop = 0;
+  }
+
+  // What an action does, in words (the Now box).
+  function describe(action) {
+    const m = /^(\w+)\((.*)\)$/.exec(action);
+    if (action === "observe_table") return "looks at the table: every blob's position";
+    if (!m) return "";
+    const [blob, shape] = m[2].split(", ");
+    switch (m[1]) {
+      case "pick": return `picks ${blob} from the table`;
+      case "show_blob": return `shows ${blob} to the camera: its shape and rotation`;
+      case "receive_feedback": return `asks which shape ${blob} is; the plan expects ${shape}`;
+      case "insert": return `inserts ${blob} as ${shape}`;
+      case "assume_pose": return `moves the ${blob} to ${shape}`;
+      default: return "";
+    }
   }
 
   let shownPlan = -1;
@@ -180,6 +198,7 @@
     const nowBox = $("tamp-now");
     nowBox.querySelector("[data-field=running]").textContent = running ?
       `${running.step}. ${running.action}` : "-";
+    nowBox.querySelector("[data-field=what]").textContent = running ? describe(running.action) : "";
     nowBox.querySelector("[data-field=done]").textContent = done ?
       `${done.step}. ${done.action}` : "-";
     const pi = lastAtOrBefore(plans, "d", d);
