@@ -42,9 +42,9 @@ def test_a_plan_replayed_in_pyrddlgym_earns_minus_its_validated_cost(
     assert domain_actions(g, actions) == list(result.plan)
     env = _env(tmp_path, inst)
     state, _ = env.reset(seed=0)
-    total, done = 0.0, False
+    total = 0.0
     for a in actions:  # every precondition is enforced: a violated one raises
-        state, reward, done, _, _ = env.step({a: True})
+        state, reward, _, _, _ = env.step({a: True})
         total += reward
     assert total == pytest.approx(-result.cost, rel=1e-12, abs=1e-9)
     assert all(state[f] for f in g.goal)
@@ -67,7 +67,7 @@ def test_a_failed_grasp_only_moves_the_picker(tmp_path: Path) -> None:
     assert state[f"f_on_table_{blob}"] and not state[f"f_holding_{blob}"]
     assert state["f_robot_at_picker_overtable"] and state["f_hand_empty"]
     show = next(x for x in plan if x.startswith("a_show_blob"))
-    with pytest.raises(Exception, match="(?i)precondition .* is not satisfied"):
+    with pytest.raises(Exception, match=r"(?i)precondition .* is not satisfied"):
         env.step({"a_assume_pose_picker_overtable_show": True})
         env.step({show: True})  # nothing is held: refused
 
