@@ -34,7 +34,7 @@ from tamp.bench.episode_report import (
 )
 from tamp.bench.episodes import EpisodeRecord, run_episodes
 from tamp.bench.machine import machine_line
-from tamp.cli.bench_options import episode_options
+from tamp.cli.bench_options import episode_options, write_episode_report
 
 ROOT = Path(__file__).resolve().parents[1]
 THESIS = {
@@ -123,10 +123,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     args.out.mkdir(parents=True, exist_ok=True)
     for plot in write_plots(records, raw):
         plot.replace(args.out / "chapter6.png")
-    report = args.out / "chapter6.md"
-    report.write_text(render(records, wall, args.episodes))
-    print(f"wrote {report} ({len(records)} episodes, {wall:.0f} s)")
-    return 0
+    text = render(records, wall, args.episodes)
+    return write_episode_report(args.out / "chapter6.md", text, len(records), wall)
 
 
 if __name__ == "__main__":

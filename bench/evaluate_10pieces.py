@@ -23,7 +23,7 @@ from tamp.bench.benchmarks import TEN_PIECE_FAULTS, ten_piece_specs
 from tamp.bench.episode_report import failures_section, stats_table, summarise
 from tamp.bench.episodes import EpisodeRecord, evaluate
 from tamp.bench.machine import machine_line
-from tamp.cli.bench_options import episode_options
+from tamp.cli.bench_options import episode_options, write_episode_report
 from tamp.domain.params import Params
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -69,10 +69,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     args.out.mkdir(parents=True, exist_ok=True)
     rows = [{"spec": asdict(r.spec), "summary": asdict(r.summary)} for r in records]
     (args.out / "evaluate-10pieces.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
-    report = args.out / "evaluate-10pieces.md"
-    report.write_text(render(records, wall, args.episodes))
-    print(f"wrote {report} ({len(records)} episodes, {wall:.0f} s)")
-    return 0
+    text = render(records, wall, args.episodes)
+    return write_episode_report(args.out / "evaluate-10pieces.md", text, len(records), wall)
 
 
 if __name__ == "__main__":

@@ -61,12 +61,9 @@ def cactus(runs: Sequence[Run], path: Path) -> Path:
                 markersize=3,
             )
     ax.set_xscale("log")
-    ax.set_xlabel("wall time (s)")
-    ax.set_ylabel("instances solved")
     ax.yaxis.set_major_locator(MaxNLocator(integer=True))
-    ax.set_title("Cactus plot: instances solved within a time")
     ax.axvline(_timeout(runs), color="grey", linestyle=":", linewidth=1)
-    ax.grid(True, which="both", alpha=0.3)
+    _label(ax, "Cactus plot: instances solved within a time", "wall time (s)", "instances solved")
     _legend(ax)
     return _save(fig, path)
 
@@ -87,11 +84,9 @@ def time_vs_pieces(runs: Sequence[Run], path: Path) -> Path:
         med = [statistics.median(r.time_s for r in ok if r.pieces == n) for n in sizes]
         ax.plot(sizes, med, marker=_MARKERS[i % len(_MARKERS)], label=algo, color=colour)
     ax.set_yscale("log")
-    ax.set_xlabel("pieces")
-    ax.set_ylabel("wall time of solved runs (s)")
-    ax.set_title("Time against size (points: runs, lines: medians)")
     ax.axhline(_timeout(runs), color="grey", linestyle=":", linewidth=1)
-    ax.grid(True, which="both", alpha=0.3)
+    title = "Time against size (points: runs, lines: medians)"
+    _label(ax, title, "pieces", "wall time of solved runs (s)")
     _legend(ax)
     return _save(fig, path)
 
@@ -140,11 +135,16 @@ def scatter(runs: Sequence[Run], pair: tuple[str, str], path: Path) -> Path:
     ax.set_yscale("log")
     ax.set_xlim(lo, limit * 1.2)
     ax.set_ylim(lo, limit * 1.2)
-    ax.set_xlabel(f"{a}: wall time (s)")
-    ax.set_ylabel(f"{b}: wall time (s)")
-    ax.set_title("Per-instance time (dotted: unsolved)")
-    ax.grid(True, which="both", alpha=0.3)
+    _label(ax, "Per-instance time (dotted: unsolved)", f"{a}: wall time (s)", f"{b}: wall time (s)")
     return _save(fig, path)
+
+
+def _label(ax: Axes, title: str, xlabel: str, ylabel: str) -> None:
+    """The title, the axis labels and a grid on both scales' ticks."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(True, which="both", alpha=0.3)
 
 
 def _legend(ax: Axes) -> None:

@@ -47,3 +47,10 @@ def episode_options(parser: argparse.ArgumentParser, per: str, results: Path) ->
     parser.add_argument("--jobs", type=int, default=2, help="parallel local workers (default 2)")
     parser.add_argument("--timeout", type=float, default=60.0, help="seconds per planning call")
     parser.add_argument("--out", type=Path, default=results, help="results dir")
+
+
+def write_episode_report(path: Path, text: str, episodes: int, wall_s: float) -> int:
+    """Write an episode script's report, say so with its size and time; exit code 0."""
+    path.write_text(text)
+    print(f"wrote {path} ({episodes} episodes, {wall_s:.0f} s)")
+    return 0

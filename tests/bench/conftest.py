@@ -1,9 +1,11 @@
 """Shared by the harness tests: killing a run of ``tamp compare`` or ``tamp evaluate`` with
-SIGKILL once its run log holds some records, to test that ``--resume`` loses nothing."""
+SIGKILL once its run log holds some records, and resuming it, to test that ``--resume``
+loses nothing."""
 
 from __future__ import annotations
 
 import contextlib
+import json
 import os
 import signal
 import subprocess
@@ -15,6 +17,7 @@ import psutil
 import pytest
 
 KillAfter = Callable[[Sequence[str], Path, int, float], str]
+Resume = Callable[[Sequence[str], Path, str, float], tuple[str, list[str]]]
 
 
 def _kill_after(cmd: Sequence[str], log: Path, lines: int, within_s: float) -> str:
@@ -44,3 +47,22 @@ def _kill_after(cmd: Sequence[str], log: Path, lines: int, within_s: float) -> s
 def kill_after() -> KillAfter:
     """``kill_after(cmd, log, lines, within_s)``: see ``_kill_after``."""
     return _kill_after
+
+
+def _resume(cmd: Sequence[str], log: Path, before: str, timeout_s: float) -> tuple[str, list[str]]:
+    """Run ``cmd --resume`` after a kill that left ``log`` as ``before``: it succeeds,
+    touches no record finished before and duplicates none; its stdout and the run ids."""
+    resumed = subprocess.run([*cmd, "--resume"], capture_output=True, text=True, timeout=timeout_s)
+    assert resumed.returncode == 0, resumed.stderr
+    after = log.read_text()
+    complete = [line for line in before.splitlines(keepends=True) if line.endswith("\n")]
+    assert after.startswith("".join(complete))  # nothing finished before was touched
+    ids = [json.loads(line)["run_id"] for line in after.splitlines()]
+    assert len(ids) == len(set(ids))
+    return resumed.stdout, ids
+
+
+@pytest.fixture
+def resume() -> Resume:
+    """``resume(cmd, log, before, timeout_s) -> (stdout, run ids)``: see ``_resume``."""
+    return _resume

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import subprocess
 import sys
 from collections.abc import Callable
 from dataclasses import asdict
@@ -185,7 +184,7 @@ def test_a_failed_episode_keeps_its_log_and_the_instance_it_could_not_plan(
 
 
 def test_evaluate_resumes_after_sigkill_losing_and_duplicating_nothing(
-    tmp_path: Path, kill_after: Callable[..., str]
+    tmp_path: Path, kill_after: Callable[..., str], resume: Callable[..., tuple[str, list[str]]]
 ) -> None:
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "tamp", "evaluate", "--pieces", "1", "--episodes", "4",
@@ -195,12 +194,7 @@ def test_evaluate_resumes_after_sigkill_losing_and_duplicating_nothing(
     done_before = len(read_runs(log))
     assert 1 <= done_before < 4
 
-    resumed = subprocess.run([*cmd, "--resume"], capture_output=True, text=True, timeout=180)
-    assert resumed.returncode == 0, resumed.stderr
-    after = log.read_text()
-    complete = [line for line in before.splitlines(keepends=True) if line.endswith("\n")]
-    assert after.startswith("".join(complete))  # nothing finished before was touched
-    ids = [json.loads(line)["run_id"] for line in after.splitlines()]
-    assert len(ids) == len(set(ids)) == 4
-    assert f"{4 - done_before} episodes done, {done_before} reused" in resumed.stdout
+    stdout, ids = resume(cmd, log, before, 180)
+    assert len(ids) == 4
+    assert f"{4 - done_before} episodes done, {done_before} reused" in stdout
     assert "4 episodes in the abstract world" in (out / "report.md").read_text()

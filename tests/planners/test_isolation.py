@@ -104,6 +104,32 @@ def _check_gone(tree: list[psutil.Process], tmpdir: Path, cleanup: list[psutil.P
     assert not any(tmpdir.iterdir()), sorted(p.name for p in tmpdir.iterdir())
 
 
+def _signal_and_check(
+    argv: list[str],
+    tmp_path: Path,
+    cleanup: list[psutil.Process],
+    least: int,
+    sig: signal.Signals = signal.SIGKILL,
+    code: int | None = None,
+    track: bool = False,
+) -> None:
+    """Start ``tamp argv``, wait for ``least`` processes, send ``sig``, and check that it
+    exits with ``code`` (when given) leaving no process and no temporary directory;
+    ``track``: the whole tree is killed afterwards should the test fail."""
+    tmpdir = tmp_path / "tmp"
+    tmpdir.mkdir()
+    proc = _start(argv, tmpdir)
+    cleanup.append(psutil.Process(proc.pid))
+    tree = _wait_for_tree(proc, least=least)
+    if track:
+        cleanup.extend(tree)
+    os.kill(proc.pid, sig)
+    exit_code = proc.wait(timeout=20)
+    if code is not None:
+        assert exit_code == code
+    _check_gone(tree, tmpdir, cleanup)
+
+
 @pytest.mark.parametrize(
     ("sig", "code"),
     [
@@ -117,14 +143,9 @@ def test_plan_interrupted_leaves_nothing(
     sig: signal.Signals, code: int, ten_pieces: Path, tmp_path: Path,
     cleanup: list[psutil.Process],
 ) -> None:  # fmt: skip
-    tmpdir = tmp_path / "tmp"
-    tmpdir.mkdir()
-    proc = _start(["plan", str(ten_pieces), "--planner", "pyperplan", "--timeout", "60"], tmpdir)
-    cleanup.append(psutil.Process(proc.pid))
-    tree = _wait_for_tree(proc, least=3)  # tamp, the planner child, its watchdog
-    os.kill(proc.pid, sig)
-    assert proc.wait(timeout=20) == code
-    _check_gone(tree, tmpdir, cleanup)
+    argv = ["plan", str(ten_pieces), "--planner", "pyperplan", "--timeout", "60"]
+    # tamp, the planner child, its watchdog
+    _signal_and_check(argv, tmp_path, cleanup, least=3, sig=sig, code=code)
 
 
 @pytest.mark.slow
@@ -132,15 +153,8 @@ def test_plan_with_engine_subprocesses_killed_leaves_nothing(
     ten_pieces: Path, tmp_path: Path, cleanup: list[psutil.Process]
 ) -> None:
     """Fast Downward runs in sessions of its own (UP starts it so): still found and killed."""
-    tmpdir = tmp_path / "tmp"
-    tmpdir.mkdir()
     argv = ["plan", str(ten_pieces), "--planner", "fast-downward-opt", "--timeout", "60"]
-    proc = _start(argv, tmpdir)
-    cleanup.append(psutil.Process(proc.pid))
-    tree = _wait_for_tree(proc, least=5)
-    os.kill(proc.pid, signal.SIGKILL)
-    proc.wait(timeout=20)
-    _check_gone(tree, tmpdir, cleanup)
+    _signal_and_check(argv, tmp_path, cleanup, least=5)
 
 
 @pytest.mark.slow
@@ -149,22 +163,14 @@ def test_compare_with_two_jobs_killed_leaves_no_worker(
 ) -> None:
     """SIGKILL of ``tamp compare --jobs 2``: pool workers, their planners and the
     resource tracker all go."""
-    tmpdir = tmp_path / "tmp"
-    tmpdir.mkdir()
     suite = tmp_path / "slow.yaml"
     suite.write_text(
         "grid: {pieces: [9], seeds: [1, 2, 3]}\nplanners: [pyperplan]\n"
         "encodings: [classical]\ntimeout: 60\n"
     )
     argv = ["compare", str(suite), "--jobs", "2", "-o", str(tmp_path / "out"), "--no-progress"]
-    proc = _start(argv, tmpdir)
-    cleanup.append(psutil.Process(proc.pid))
     # tamp, the resource tracker, two workers, and a planner child and watchdog for each
-    tree = _wait_for_tree(proc, least=8)
-    cleanup.extend(tree)
-    os.kill(proc.pid, signal.SIGKILL)
-    proc.wait(timeout=20)
-    _check_gone(tree, tmpdir, cleanup)
+    _signal_and_check(argv, tmp_path, cleanup, least=8, track=True)
 
 
 @pytest.mark.slow
