@@ -81,6 +81,9 @@ class OpenTime:
 
     first_frame_ms: tuple[float, ...]
     scene_loaded_ms: tuple[float, ...] = field(default=())
+    cpu_s: tuple[float, ...] = field(default=())
+    """Chromium's CPU time (all its processes) from navigation to the first frame: what the
+    opening costs whatever else the machine is doing."""
 
     @property
     def median_ms(self) -> float:
@@ -219,16 +222,18 @@ def check_moments(
 
 def open_time(page: Path, runs: int = 3, timeout: float = 120.0) -> OpenTime:
     """The page's first full frame (ms after navigation start), in ``runs`` fresh browsers."""
-    first, loaded = [], []
+    first, loaded, cpu = [], [], []
     for _ in range(runs):
         with Browser(SIZE, timeout) as browser:
+            before = browser.cpu_seconds()
             browser.open(page, "t=0")
             raw = browser.wait_for("document.body && document.body.dataset.firstFrameMs", timeout)
+            cpu.append(browser.cpu_seconds() - before)
             first.append(float(raw))
             scene = browser.evaluate("document.body.dataset.sceneLoadedMs || null")
             if scene is not None:
                 loaded.append(float(scene))
-    return OpenTime(tuple(first), tuple(loaded))
+    return OpenTime(tuple(first), tuple(loaded), tuple(cpu))
 
 
 def shown_json(check: MomentCheck) -> str:

@@ -240,6 +240,21 @@ class Browser:
                 raise TampError(f"chromium exited while answering {method}")
             self._buffer += chunk
 
+    def cpu_seconds(self) -> float:
+        """CPU time (user + system) used so far by Chromium, all its processes together."""
+        import psutil
+
+        total = 0.0
+        try:
+            root = psutil.Process(self._proc.pid)
+            for proc in (root, *root.children(recursive=True)):
+                with contextlib.suppress(psutil.Error):
+                    times = proc.cpu_times()
+                    total += times.user + times.system
+        except psutil.Error:
+            pass
+        return total
+
     def open(self, page: Path, fragment: str = "") -> None:
         """Navigate to ``page`` (a file), at ``#fragment`` when given."""
         self._call("Page.navigate", {"url": page_url(page, fragment)})
