@@ -16,11 +16,10 @@ from typing import Any, Literal
 
 import numpy as np
 
-from tamp.domain.observations import Outcome, TableObservation
+from tamp.domain.observations import Outcome, Point, TableObservation
 from tamp.domain.shapes import PIECE_HEIGHT
 from tamp.errors import TampError
 
-Point = tuple[float, float, float]
 ViewKind = Literal["table", "show", "cavity"]
 Status = Literal["found", "not_found"]
 
