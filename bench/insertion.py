@@ -81,7 +81,9 @@ def report(trials: list[Trial], wall_s: float, args: argparse.Namespace) -> list
         "shift along the pads and turn about the axis, and pushed once with the 5 N force "
         "limit. *Sensed in*: the push ran its course (the piece's bottom 8 mm past the collar) "
         "as the joint encoders tell; *fits*: the outlines' judgement on the true start pose "
-        "(offset, turn and tilt as the simulator knows them).",
+        "(offset, turn and tilt as the simulator knows them); *upright*: the same judgement with "
+        "the piece's tilt in the hand taken out (turned upright about its bottom face), what "
+        "a push whose walls may straighten the piece needs.",
         "",
     ]
     rows = []
@@ -89,10 +91,12 @@ def report(trials: list[Trial], wall_s: float, args: argparse.Namespace) -> list
         mine = [t for t in trials if t.shape == shape]
         fits = sum(t.fits for t in mine)
         rows.append([shape, str(len(mine)), str(fits), str(sum(t.sensed_in for t in mine)),
-                     f"{100 * agreement(mine):.0f}%"])  # fmt: skip
+                     f"{100 * agreement(mine):.0f}%", f"{100 * agreement(mine, True):.0f}%"])  # fmt: skip
     rows.append(["all", str(len(trials)), str(sum(t.fits for t in trials)),
-                 str(sum(t.sensed_in for t in trials)), f"{100 * agreement(trials):.1f}%"])  # fmt: skip
-    lines += markdown_table(["shape", "pushes", "oracle fits", "sensed in", "agreement"], rows)
+                 str(sum(t.sensed_in for t in trials)), f"{100 * agreement(trials):.1f}%",
+                 f"{100 * agreement(trials, True):.1f}%"])  # fmt: skip
+    header = ["shape", "pushes", "oracle fits", "sensed in", "agreement", "agreement, upright"]
+    lines += markdown_table(header, rows)
     for shape in shapes:
         lines += ["", f"## {shape}", "", *grid(trials, shape)]
     wrong = [t for t in trials if not t.agrees]
@@ -102,6 +106,7 @@ def report(trials: list[Trial], wall_s: float, args: argparse.Namespace) -> list
     for t in wrong:
         lines.append(
             f"- {t.shape} at {t.offset_mm:g} mm / {t.turn_deg:g} deg: the oracle says {t.judged} "
+            f"({t.judged_upright} upright) "
             f"(true offset {t.true_offset_mm:.2f} mm, turn {t.true_angle_deg:.2f} deg, tilt "
             f"{t.true_tilt_deg:.1f} deg); the push {'went in' if t.sensed_in else 'jammed'} "
             f"at {t.depth_mm:.1f} mm (truly {t.true_depth_mm:.1f} mm)"

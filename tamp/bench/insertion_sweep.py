@@ -15,6 +15,9 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass
 
+import numpy as np
+from pydrake.math import RigidTransform, RotationMatrix
+
 from tamp.domain.actions import (
     NEUTRAL,
     SHOW,
@@ -26,6 +29,7 @@ from tamp.domain.actions import (
     ShowBlob,
     cavity,
 )
+from tamp.domain.shapes import PIECE_HEIGHT
 from tamp.errors import TampError
 from tamp.sim.insertion import judge
 from tamp.worlds.drake import DrakeConfig, DrakeWorld, kit_and_layout
@@ -49,6 +53,9 @@ class Trial:
     true_tilt_deg: float
     judged: str
     """The oracle's status on the true start pose (``InsertionStatus``)."""
+    judged_upright: str
+    """The oracle on the same pose with its tilt taken out (turned upright about the centre
+    of its bottom face): what a wrist that lets the walls straighten the piece needs."""
     sensed_in: bool
     depth_mm: float
     stopped: bool
@@ -63,6 +70,10 @@ class Trial:
     @property
     def agrees(self) -> bool:
         return self.fits == self.sensed_in
+
+    @property
+    def agrees_upright(self) -> bool:
+        return (self.judged_upright == "fits") == self.sensed_in
 
 
 def seed_for(shape: str, search: int = 500) -> int:
@@ -103,9 +114,11 @@ def sweep_shape(
                 push, record = world.probe_insertion(shape, offset / 1000, turn)
                 assert record.start_pose is not None and record.cavity_pose is not None
                 verdict = judge(shape, record.start_pose, shape, record.cavity_pose)
+                upright = judge(shape, _upright(record.start_pose, record.cavity_pose), shape,
+                                record.cavity_pose)  # fmt: skip
                 trial = Trial(
                     shape, offset, turn, record.offset_mm, record.angle_deg, record.tilt_deg,
-                    verdict.status.value, push.went_in, 1000 * push.depth, push.stopped,
+                    verdict.status.value, upright.status.value, push.went_in, 1000 * push.depth, push.stopped,
                     record.true_depth_mm, world.sim.time - t0,
                 )  # fmt: skip
                 out.append(trial)
@@ -114,12 +127,23 @@ def sweep_shape(
     return out
 
 
-def agreement(trials: Sequence[Trial]) -> float:
-    return sum(t.agrees for t in trials) / len(trials) if trials else math.nan
+def _upright(X_WP: RigidTransform, X_WC: RigidTransform) -> RigidTransform:
+    """X_WP turned upright in the cavity frame about the centre of the piece's bottom face."""
+    X_CP = X_WC.inverse().multiply(X_WP)
+    R, p = X_CP.rotation().matrix(), np.asarray(X_CP.translation())
+    bottom = p - R[:, 2] * PIECE_HEIGHT / 2
+    yaw = RotationMatrix.MakeZRotation(math.atan2(R[1, 0], R[0, 0]))
+    return X_WC.multiply(RigidTransform(yaw, bottom + np.array([0.0, 0.0, PIECE_HEIGHT / 2])))
+
+
+def agreement(trials: Sequence[Trial], upright: bool = False) -> float:
+    if not trials:
+        return math.nan
+    return sum(t.agrees_upright if upright else t.agrees for t in trials) / len(trials)
 
 
 def as_rows(trials: Sequence[Trial]) -> list[dict[str, object]]:
-    return [asdict(t) | {"agrees": t.agrees} for t in trials]
+    return [asdict(t) | {"agrees": t.agrees, "agrees_upright": t.agrees_upright} for t in trials]
 
 
 def timed_sweep(

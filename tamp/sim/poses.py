@@ -1,15 +1,12 @@
 """Named arm configurations of the station, for pictures: ``neutral`` and ``present``.
 
 ``neutral`` is the start pose of ``tamp.sim.station`` (both arms out of the camera's view).
-``present`` shows both arms to the Kinect without hiding any piece on the table: the catcher
-holds the sphere with its ``PRESENT_CAVITY`` cavity at the insertion point, turned towards
-the picker (normal along -x), and the picker reaches over the table, its open gripper in the
-camera's view and pointing at the sphere, as when it brings a piece to a cavity.
-
-The two ``present`` joint vectors were computed once by ``python -m tamp.motion.present``
-(an inverse-kinematics program over both arms, about 2 minutes; its docstring says how);
-``tests/sim/test_render.py`` re-checks the result (joint limits, frustum, no collision, the
-cavity at the insertion point, every piece and both arms visible in the label image).
+``present`` is an insertion as the Kinect sees it: the catcher holds the sphere with its
+``PRESENT_CAVITY`` cavity at the insertion point, facing up, and the picker holds its open
+gripper at the pre-insertion pose 8 cm above it. The two joint vectors come from the motion
+layer's pose library and are printed by ``python -m tamp.motion.present``;
+``tests/sim/test_render.py`` re-checks them (joint limits, no collision, the cavity at the
+insertion point, both arms and the sphere in the camera's view).
 This module is plain data: it imports no pydrake.
 """
 
@@ -30,11 +27,11 @@ NEUTRAL_CATCHER: Joints7 = (0.0, -0.6, 0.0, 2.4, 0.0, 0.8, 0.0)
 """Catcher neutral pose: the mirror image of the picker's across the table."""
 
 PRESENT_CAVITY = "trapezoid"
-"""The cavity the catcher turns towards the picker in the ``present`` pose."""
-PRESENT_PICKER: Joints = (0.412872, 1.237359, -1.105205, 0.4296, -0.186195, 1.106636, -0.750341)
+"""The cavity the catcher presents in the ``present`` pose."""
+PRESENT_PICKER: Joints = (-0.02759, 0.806369, -0.08108, 0.863409, 0.058797, 1.472626, -0.645675)
 """Picker, ``present``: computed by ``python -m tamp.motion.present``."""
-PRESENT_CATCHER: Joints = (-0.858442, 1.019301, 1.161077, 1.832441, 1.19405, 0.574008, -1.033949)
-"""Catcher, ``present``: cavity ``PRESENT_CAVITY`` at the insertion point facing the picker."""
+PRESENT_CATCHER: Joints = (-0.556272, 1.589248, 1.309784, 1.014795, -2.320542, -0.987751, 0.774692)
+"""Catcher, ``present``: cavity ``PRESENT_CAVITY`` at the insertion point, facing up."""
 
 ARM_POSES: Mapping[str, tuple[Joints, Joints]] = MappingProxyType(
     {

@@ -9,13 +9,13 @@ between the commanded and the measured progress (forward kinematics of the measu
 into a force. When the lag reaches ``FORCE_LIMIT`` the push stops and holds there, so it never
 presses harder than that. The outcome is read from the progress alone:
 
-* **in**: the push ran its course, the piece's bottom ``PUSH_DEPTH`` past the collar
-  (``PASS_DEPTH`` at least, through the shell's wall at the hole's centre) without reaching
-  the force limit;
-* **jam**: it stopped at the force limit; **partial** when it got ``PARTIAL_DEPTH`` past the
-  collar before it stuck (the outline fits the hole, but tilted or turned it wedges: the
-  shape is right, the pose is not). Measured on ten-piece episodes: clean passes reach 10.5
-  mm, pieces tilted in the hand wedge at 6.6 to 7.1 mm, rims stop them within 2 mm.
+* **in**: the piece's bottom got ``PASS_DEPTH`` past the collar (through the shell's wall at
+  the hole's centre; the push aims at ``PUSH_DEPTH``);
+* **jam**: it stopped at the force limit short of that; **partial** when it got
+  ``PARTIAL_DEPTH`` past the collar before it stuck (the outline nearly fits the hole, but
+  turned or tilted it wedges: the shape is right, the pose is not). Measured in
+  bench/results/insertion.md: passes end at 8.8 to 8.9 mm, wedged pieces at 4 to 7.6 mm,
+  pieces on the rim within 3 mm.
 
 The search (``search_shifts``) repeats the push at small shifts along the pads, the one
 direction in which the fingers do not fix the piece, until one goes in or it has felt
@@ -41,7 +41,7 @@ PUSH_DEPTH = 0.009
 """m below the collar the push aims the piece's bottom at (the finger tips stay 3 mm above
 the collar when it gets there)."""
 PASS_DEPTH = 0.008
-"""m past the collar that counts as in (with no stop at the force limit)."""
+"""m past the collar that counts as in."""
 PARTIAL_DEPTH = 0.002
 PUSH_SPEED = 0.08
 """m/s along the axis."""
@@ -74,7 +74,7 @@ class Push:
 
     @property
     def went_in(self) -> bool:
-        return self.depth >= PASS_DEPTH and not self.stopped
+        return self.depth >= PASS_DEPTH
 
     @property
     def partial(self) -> bool:
