@@ -17,7 +17,7 @@ from pathlib import Path
 
 from tamp.bench.benchmarks import planners_suite
 from tamp.bench.report import markdown_table, write_markdown
-from tamp.bench.suite import Point
+from tamp.bench.suite import GridPoint
 from tamp.cli.bench_options import run_suite_script, suite_options
 from tamp.domain.examples import EXAMPLES
 
@@ -32,7 +32,7 @@ def main() -> int:
     outcome = run_suite_script(planners_suite(args.timeout), RUNS, args)
     if outcome is None:
         return 1
-    name_of = {Point.generated(*ps).problem: name for name, ps in EXAMPLES.items()}
+    name_of = {GridPoint.generated(*ps).problem: name for name, ps in EXAMPLES.items()}
     rows: dict[tuple[str, str], dict[str, str]] = {}
     for r in outcome.records:
         cost = "-" if r["cost"] is None else f"{r['cost']:.3f}"

@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from tamp.bench.episodes import EpisodeSpec, default_encoding
-from tamp.bench.suite import Point, Suite
+from tamp.bench.suite import GridPoint, Suite
 from tamp.domain.examples import EXAMPLES
 from tamp.domain.params import FeedbackGuess, Params
 from tamp.executive.loop import ForcedFailures
@@ -23,7 +23,7 @@ from tamp.worlds.abstract import FaultConfig
 def planners_suite(timeout: float) -> Suite:
     """bench/planners.py: the five examples (``tamp.domain.examples``: generated with all
     defaults), every planner that plans."""
-    points = tuple(Point.generated(pieces, seed) for pieces, seed in EXAMPLES.values())
+    points = tuple(GridPoint.generated(pieces, seed) for pieces, seed in EXAMPLES.values())
     return Suite(
         source="bench/planners.py",
         name="planners",
@@ -52,7 +52,7 @@ def htn_engine_suite(sizes: list[int], seeds: int, timeout: float) -> Suite:
         source="bench/htn_engine.py",
         name="htn-engine",
         description="the native HTN engine against the other optimal planners",
-        points=tuple(Point.generated(n, 100 + seed) for n in sizes for seed in range(seeds)),
+        points=tuple(GridPoint.generated(n, 100 + seed) for n in sizes for seed in range(seeds)),
         planners=tuple(p for p, _ in HTN_ENGINE_PLANNERS),
         encodings=("htn", "classical"),
         timeout=timeout,
@@ -67,7 +67,7 @@ def aries_suite(instances: int, timeout: float) -> Suite:
         source="bench/aries_suite.py",
         name="aries-opt",
         description="aries-opt (HTN) versus fast-downward-opt (classical)",
-        points=tuple(Point.generated(1 + i % 3, 1000 + i) for i in range(instances)),
+        points=tuple(GridPoint.generated(1 + i % 3, 1000 + i) for i in range(instances)),
         planners=("fast-downward-opt", "aries-opt"),
         encodings=("classical", "htn"),
         timeout=timeout,

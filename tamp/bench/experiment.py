@@ -21,7 +21,7 @@ from typing import Any
 
 from tamp.bench.executors import Done, map_unordered
 from tamp.bench.runlog import log_as_finished, progress_bar, read_runs
-from tamp.bench.suite import DOMAIN, Point, Suite, SuiteError
+from tamp.bench.suite import DOMAIN, GridPoint, Suite, SuiteError
 from tamp.domain.instance import dumps, loads
 from tamp.errors import TampError
 from tamp.io import InputError, OutputError, check_writable, load_json, write_atomic
@@ -49,7 +49,7 @@ class Job:
     run_id: str
     planner: str
     encoding: Encoding
-    point: Point
+    point: GridPoint
     instance: str  # the instance as JSON text
     timeout: float
     memory_mb: int | None
@@ -159,7 +159,7 @@ def plan_runs(settings: Settings) -> Plan:
     return Plan(tuple(jobs), tuple(skipped))
 
 
-def _instance_text(point: Point, source: str) -> str:
+def _instance_text(point: GridPoint, source: str) -> str:
     try:
         return dumps(loads(dumps(point.instance())))  # round trip: validated like a file
     except TampError as e:

@@ -56,7 +56,7 @@ _RANGE = re.compile(r"^\s*(-?\d+)\s*\.\.\s*(-?\d+)\s*$")
 
 
 @dataclass(frozen=True)
-class Point:
+class GridPoint:
     """One instance of the grid: the arguments of ``generate`` and the knobs of ``Params``."""
 
     pieces: int
@@ -69,7 +69,7 @@ class Point:
     seed: int
 
     @classmethod
-    def generated(cls, pieces: int, seed: int) -> Point:
+    def generated(cls, pieces: int, seed: int) -> GridPoint:
         """The point of ``generate(pieces, seed)``: all colours, every knob at its default."""
         d = _DEFAULTS
         return cls(pieces, (), DEFAULT_NOISE, d.zeta, d.b_min, d.rho, d.feedback_guess, seed)
@@ -130,7 +130,7 @@ class Suite:
     source: str
     name: str
     description: str
-    points: tuple[Point, ...]
+    points: tuple[GridPoint, ...]
     planners: tuple[str, ...]
     encodings: tuple[Encoding, ...]
     timeout: float
@@ -156,7 +156,7 @@ def parse_suite(data: Any, source: str = "<suite>") -> Suite:
     grid = _grid(data, source)
     pieces, colours, *knobs, seeds = _axes(grid, source)
     _check_fit(pieces, colours, source)
-    points = tuple(Point(*combo) for combo in itertools.product(pieces, colours, *knobs, seeds))
+    points = tuple(GridPoint(*combo) for combo in itertools.product(pieces, colours, *knobs, seeds))
     return Suite(
         source=source,
         name=_text(data.get("name", Path(source).stem), "name", source),
@@ -188,11 +188,11 @@ def _grid(data: Any, source: str) -> Mapping[str, Any]:
 
 
 _Parse = Callable[[Any, str, str], Any]
-"""An axis value's check: (value, key, source) -> the value as the Point holds it."""
+"""An axis value's check: (value, key, source) -> the value as the GridPoint holds it."""
 
 
 def _axes(grid: Mapping[str, Any], source: str) -> list[list[Any]]:
-    """Every axis of the grid, checked, in the order of ``Point``'s fields."""
+    """Every axis of the grid, checked, in the order of ``GridPoint``'s fields."""
     unit = _bounded(lambda x: 0 <= x <= 1, "must lie in [0, 1]")
     rho_lo, rho_hi, _ = RANGES["rho"]
     rho = _bounded(lambda x: rho_lo <= x <= rho_hi, f"must lie in [{rho_lo:g}, {rho_hi:g}]")
