@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import contextlib
-import json
-import subprocess
 import sys
 import threading
 import time
@@ -127,7 +125,7 @@ def test_unsupported_pairs_are_not_run(tmp_path: Path) -> None:
 
 
 def test_resume_after_sigkill_loses_and_duplicates_nothing(
-    tmp_path: Path, kill_after: Callable[..., str]
+    tmp_path: Path, kill_after: Callable[..., str], resume: Callable[..., tuple[str, list[str]]]
 ) -> None:
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "tamp", "compare", str(SMOKE), "-o", str(out), "--no-progress"]
@@ -137,17 +135,10 @@ def test_resume_after_sigkill_loses_and_duplicates_nothing(
     done_before = [r["run_id"] for r in read_runs(runs)]
     assert 3 <= len(done_before) < len(expected)
 
-    resumed = subprocess.run([*cmd, "--resume"], capture_output=True, text=True, timeout=120)
-    assert resumed.returncode == 0, resumed.stderr
-    after = runs.read_text()
-    complete = [line for line in before.splitlines(keepends=True) if line.endswith("\n")]
-    assert after.startswith("".join(complete))  # nothing finished before was touched
-    ids = [json.loads(line)["run_id"] for line in after.splitlines()]
-    assert len(ids) == len(set(ids)) == len(expected)
+    stdout, ids = resume(cmd, runs, before, 120)
+    assert len(ids) == len(expected)
     assert set(ids) == expected
-    assert f"{len(expected) - len(done_before)} runs done, {len(done_before)} reused" in (
-        resumed.stdout
-    )
+    assert f"{len(expected) - len(done_before)} runs done, {len(done_before)} reused" in stdout
     assert (out / "report.md").exists() and (out / "properties").exists()
 
 
