@@ -155,3 +155,19 @@ def test_report_of_nothing(tmp_path: Path) -> None:
     rep = report.write_all([], MANIFEST, tmp_path)
     assert "no planner contradicts" in (tmp_path / "report.md").read_text()
     assert report.headline_text(rep).startswith("algorithm")
+
+
+def test_markdown_tables_spreads_and_written_reports(tmp_path: Path) -> None:
+    """The pieces the bench/ scripts build their reports from."""
+    assert report.markdown_table(("a", "b"), [("1", "x|y"), ("2", "")]) == [
+        "| a | b |",
+        "|---|---|",
+        "| 1 | x\\|y |",
+        "| 2 |  |",
+    ]
+    assert report.spread([]) == ("-", "-", "-")
+    # median, 90th percentile (linear interpolation) and maximum, scaled
+    assert report.spread([0.001, 0.002, 0.003, 0.010], scale=1000) == ("2.5", "7.9", "10.0")
+    path = tmp_path / "deep" / "report.md"
+    text = report.write_markdown(path, ["# Title", "", "body"])
+    assert text == "# Title\n\nbody\n" == path.read_text()
