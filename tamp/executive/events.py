@@ -13,6 +13,7 @@ the one after it (the replay page, tamp/replay/, reads them).
 from __future__ import annotations
 
 import json
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field, fields
 from enum import StrEnum
 from pathlib import Path
@@ -122,6 +123,9 @@ class BeliefEvent:
     inserted: tuple[str, ...]
     blobs: dict[str, BlobBelief]
     kind: str = field(default="belief", init=False)
+    # What the rows depend on (S, the commitments, exclusions, insertions): an event whose
+    # basis is the last one's reuses its rows instead of solving P(M) again. Not logged.
+    basis: tuple[Any, ...] = field(default=(), repr=False, compare=False)
 
 
 Event = (
@@ -135,21 +139,15 @@ def world_clock(world: object) -> float | None:
     return float(clock()) if callable(clock) else None
 
 
-def belief_event(step: int, belief: BeliefState, world: object) -> BeliefEvent:
-    """The belief of ``belief`` per blob, stamped with ``world``'s clock."""
-    blobs: dict[str, BlobBelief] = {}
-    if not belief.done:
-        inst = belief.planning_instance
-        committed = {b for b, _ in belief.committed}
-        for blob in inst.blobs:
-            shapes = [s.id for s in inst.shapes if s.colour == blob.colour]
-            blobs[blob.id] = BlobBelief(
-                similarity={s: belief.s_value(blob.id, s) for s in shapes},
-                probability={s: belief.probability(blob.id, s) for s in shapes},
-                eta=belief.eta(blob.id),
-                ml_shape=belief.ml_shape(blob.id),
-                committed=blob.id in committed,
-            )
+def belief_event(
+    step: int, belief: BeliefState, world: object, log: Sequence[Event] = ()
+) -> BeliefEvent:
+    """The belief of ``belief`` per blob, stamped with ``world``'s clock; the rows of the
+    last belief event in ``log`` are reused when nothing they depend on changed (a move,
+    a pick or a table look leaves P(M) as it was)."""
+    basis = (belief.similarity, belief.committed, belief.excluded, belief.inserted)
+    last = next((e for e in reversed(log) if isinstance(e, BeliefEvent)), None)
+    blobs = last.blobs if last is not None and last.basis == basis else _blob_rows(belief)
     return BeliefEvent(
         step=step,
         sim_time_s=world_clock(world),
@@ -160,7 +158,26 @@ def belief_event(step: int, belief: BeliefState, world: object) -> BeliefEvent:
         holding=belief.holding,
         inserted=tuple(b for b, _ in belief.inserted),
         blobs=blobs,
+        basis=basis,
     )
+
+
+def _blob_rows(belief: BeliefState) -> dict[str, BlobBelief]:
+    blobs: dict[str, BlobBelief] = {}
+    if belief.done:
+        return blobs
+    inst = belief.planning_instance
+    committed = {b for b, _ in belief.committed}
+    for blob in inst.blobs:
+        shapes = [s.id for s in inst.shapes if s.colour == blob.colour]
+        blobs[blob.id] = BlobBelief(
+            similarity={s: belief.s_value(blob.id, s) for s in shapes},
+            probability={s: belief.probability(blob.id, s) for s in shapes},
+            eta=belief.eta(blob.id),
+            ml_shape=belief.ml_shape(blob.id),
+            committed=blob.id in committed,
+        )
+    return blobs
 
 
 @dataclass(frozen=True)
@@ -218,6 +235,8 @@ def event_json(event: Event) -> dict[str, Any]:
     """One event as JSON-ready data, its actions in their printed form."""
     out: dict[str, Any] = {}
     for f in fields(event):
+        if f.name == "basis":
+            continue
         value = getattr(event, f.name)
         if f.name == "actions":
             value = plan_to_json(value)

@@ -299,7 +299,7 @@ def _execute_plan(
 ) -> tuple[BeliefState, ReplanEvent | None]:
     """Execute a plan until it ends or something calls for a replan."""
     planned = belief  # the belief the plan was made from
-    t.events.append(belief_event(t.steps, belief, world))
+    t.events.append(belief_event(t.steps, belief, world, t.events))
     for action in plan:
         why = belief.check(action)
         if why is None and forced == "rise":
@@ -331,7 +331,7 @@ def _execute_plan(
                 return belief, ReplanEvent(
                     t.steps, ReplanReason.INCONSISTENT_ANSWER, f"answer ignored: {e}"
                 )
-        t.events.append(belief_event(t.steps, after, world))  # the replay's clock and panel
+        t.events.append(belief_event(t.steps, after, world, t.events))  # for the replay
         belief = after
         if replan is not None:
             return belief, replan
