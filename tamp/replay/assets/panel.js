@@ -329,6 +329,10 @@
     document.getElementById("meshcat-pane").classList.add("tamp-beside");
     window.dispatchEvent(new Event("resize"));
   }
+  if (!beliefs.length) {
+    $("tamp-levels").textContent = "This log has no belief snapshots (it was written before " +
+      "tamp logged them): the plan and the events only.";
+  }
   goToAddress();
   show(d);
   if (!mc && autoplay) setPlaying(true);
