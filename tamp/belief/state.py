@@ -46,7 +46,7 @@ from tamp.domain.observations import Outcome, Point, TableObservation
 from tamp.domain.params import Params
 from tamp.domain.scene import TABLE_REGION, TABLE_TOP_Z
 from tamp.domain.shapes import get_shape
-from tamp.errors import TampError
+from tamp.errors import InstanceError, TampError
 
 # The prior mean of a finite position prior (sigma0): the middle of the reachable table.
 PRIOR_MEAN = (
@@ -429,10 +429,19 @@ class BeliefState:
             )
         # It does not fit: that shape is ruled out for the blob (S[d][s] = 0, section 5)
         # and any commitment to it was wrong. The picker stays over the sphere, holding it.
-        return replace(
+        out = replace(
             self,
             excluded=(*self.excluded, (blob, shape)),
             picker=OVERSPHERE,
             committed=committed,
             confirmed=confirmed,
         )
+        if not out.done:
+            try:
+                out.planning_instance  # noqa: B018 (built to check it is consistent)
+            except InstanceError:
+                # Ruling the shape out leaves its colour no consistent assignment: the
+                # belief's own evidence says the shape is right, so the pose was not
+                # (a physical insertion can jam for either reason; docs/domain-rules.md).
+                return self.with_pose_miss()
+        return out
