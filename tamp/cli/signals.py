@@ -25,6 +25,7 @@ from __future__ import annotations
 import contextlib
 import os
 import signal
+import sys
 import threading
 import time
 from collections.abc import Callable, Iterator
@@ -71,6 +72,16 @@ def _installed(handler: Callable[[int, FrameType | None], None]) -> Iterator[Non
     finally:
         for sig, old in previous.items():
             signal.signal(sig, old)
+
+
+def is_the_program() -> bool:
+    """Whether this process runs the ``tamp`` command (its console script or ``python -m
+    tamp``), not a program that merely imports the CLI (pytest, a notebook, a bench script)."""
+    main = sys.modules.get("__main__")
+    spec = getattr(main, "__spec__", None)
+    return getattr(spec, "name", None) == "tamp.__main__" or (
+        bool(sys.argv) and os.path.basename(sys.argv[0]) == "tamp"
+    )
 
 
 @contextlib.contextmanager
