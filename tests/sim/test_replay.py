@@ -53,6 +53,20 @@ def test_the_replay_is_self_contained_and_holds_the_animation(replay: Path) -> N
     assert b"set_animation" in commands
     for arm in ARMS:
         assert f"/drake/visualizer/{arm}/wam_link7".encode() in commands
+    # Compacted (tamp.sim.animation): what stands still keeps two keys, what moved keeps more.
+    (animation,) = (c for c in _decoded(html) if c.get("type") == "set_animation")
+    keys = {
+        a["path"]: max(len(t["keys"]) for t in a["clip"]["tracks"]) for a in animation["animations"]
+    }
+    assert keys["/drake/visualizer/table/table"] == 2
+    assert keys["/drake/visualizer/picker/wam_link7"] > 20
+
+
+def _decoded(html: str) -> list[dict[str, object]]:
+    import msgpack
+
+    blobs = re.findall(r"data:application/octet-binary;base64,([A-Za-z0-9+/=]+)", html)
+    return [msgpack.unpackb(base64.b64decode(b), strict_map_key=False) for b in blobs]
 
 
 def test_self_contained_strips_every_address() -> None:
