@@ -194,13 +194,19 @@ class BeliefState:
         return without_pieces(now, self.inserted)
 
     def feedback_forced(self, blob: str) -> bool:
-        """No shape of the blob's colour may be inserted without asking (S <= b_min)."""
+        """No shape still open to the blob (of its colour, its cavity free, not ruled out for
+        it) may be inserted without asking (S <= b_min). Filled cavities do not count: their
+        S may stay above b_min while the blob can no longer go there."""
         colour = self.base.blobs[self.base.blob_index(blob)].colour
         b_min = self.base.params.b_min
+        filled = {shape for _, shape in self.inserted}
         return all(
             self.s_value(blob, s.id) <= b_min
             for s in self.base.shapes
-            if s.colour == colour and (blob, s.id) not in self.confirmed
+            if s.colour == colour
+            and (blob, s.id) not in self.confirmed
+            and s.id not in filled
+            and (blob, s.id) not in self.excluded
         )
 
     def learn(self, must_ask: str | None = None, never_ask: str | None = None) -> BeliefState:
@@ -351,6 +357,8 @@ class BeliefState:
 
     def apply(self, action: Action, outcome: Outcome) -> BeliefState:
         """The belief after ``action`` had ``outcome``."""
+        if outcome.dropped:  # whatever the action, the hand is empty and the picker at neutral
+            return replace(self, holding=None, picker=NEUTRAL, m=0, rotation_obs=())
         match action:
             case AssumePose(robot=Robot.PICKER, pose=pose):
                 return replace(self, picker=pose)

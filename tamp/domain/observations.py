@@ -22,7 +22,9 @@ class Outcome:
     ``table``: the observation of observe_table; ``rotation_deg`` and ``similarity``
     (shape id -> value, the held blob's fresh row) come with show_blob; ``answer`` is
     the user's reply to receive_feedback. ``pose_error``: a failed insert met its
-    cavity off pose (the shape was right; the position or rotation was not).
+    cavity off pose (the shape was right; the position or rotation was not). ``dropped``:
+    the held piece is no longer in the hand (the fingers felt it go); it lies on the table
+    again and the picker is back at neutral, where the world went to look for it.
 
     Diagnostics, which only a world can know because only it holds the truth, and which
     the executive counts but never acts on: ``wrong_answer``, the user named a shape other
@@ -37,5 +39,6 @@ class Outcome:
     answer: str | None = None
     message: str = ""
     pose_error: bool = False
+    dropped: bool = False
     wrong_answer: bool = False
     rotation_miss: bool = False

@@ -36,6 +36,7 @@ class ReplanReason(StrEnum):
     INCONSISTENT_ANSWER = "inconsistent-answer"
     INSERT_FAILED = "insert-failed"
     POSE_MISS = "pose-miss"
+    DROPPED = "dropped"
     FORCED_FAILURE = "forced-failure"
     PLAN_EXHAUSTED = "plan-exhausted"
 

@@ -392,6 +392,8 @@ def _entropy_rose(action: Action, now: BeliefState, planned: BeliefState) -> str
 def _count(action: Action, outcome: Outcome, before: BeliefState, t: _Tally) -> None:
     """Tally what happened; the world's diagnostics (a lie, a rotation miss) are counted,
     never acted on."""
+    if outcome.dropped:  # the piece fell before the action did its part: nothing to count
+        return
     match action:
         case ObserveTable():
             t.table += 1
@@ -464,7 +466,9 @@ def _compare(action: Action, outcome: Outcome, t: _Tally) -> ReplanEvent | None:
                 reason = ReplanReason.PRECONDITION
         case _:
             assert_never(action)
-    if outcome.message and not isinstance(action, Insert):
+    if outcome.dropped:  # the hand lost its piece, whatever the action was doing
+        actual, reason = "dropped", ReplanReason.DROPPED
+    if outcome.message and (outcome.dropped or not isinstance(action, Insert)):
         actual = f"{actual} ({outcome.message})"
     t.events.append(
         OutcomeEvent(t.steps, action, outcome.success, expected, actual, reason is not None)

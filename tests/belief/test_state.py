@@ -158,6 +158,30 @@ def test_a_show_replaces_the_row_and_a_failed_insertion_zeroes_its_pair() -> Non
     assert not belief.is_ml(blob, a)
 
 
+def test_a_dropped_piece_empties_the_hand_whatever_the_action() -> None:
+    inst = generate(3, 2, colours=["blue"])
+    held = replace(BeliefState.from_instance(inst), holding="d1", picker=SHOW, m=2)
+    for action in (ShowBlob("d1"), Insert("d1", inst.shapes[0].id)):
+        after = held.apply(action, Outcome(False, dropped=True))
+        assert after.holding is None and after.picker == NEUTRAL and after.m == 0
+        assert after.on_table("d1") and after.excluded == ()  # nothing learnt of its shape
+        assert "hand holds" in str(replace(held, picker=NEUTRAL).check(Pick("d1")))
+        assert "hand holds" not in str(after.check(Pick("d1")))  # the next plan picks it again
+
+
+def test_asking_is_forced_only_by_the_shapes_still_open_to_the_blob() -> None:
+    inst = generate(2, 2, colours=["blue"])
+    a, b = (s.id for s in inst.shapes)
+    belief = BeliefState.from_instance(inst)
+    b_min = inst.params.b_min
+    rows = ((b_min + 0.3, b_min - 0.1), (b_min + 0.3, b_min - 0.1))
+    belief = replace(belief, similarity=rows)
+    assert not belief.feedback_forced("d2")  # a is open and above b_min
+    # d1 fills a's cavity: d2 can only be b, and b is at most b_min, so it must ask.
+    belief = replace(belief, inserted=(("d1", a),))
+    assert belief.feedback_forced("d2")
+
+
 def test_the_real_answer_sets_m_and_u_and_a_failed_insertion_drops_them() -> None:
     inst = generate(3, 2, colours=["blue"])
     belief = replace(BeliefState.from_instance(inst), holding="d1", picker=SHOW)
