@@ -124,9 +124,7 @@ MAX_FUNCTION_LINES = 80
 # What is still over the limits, each with its owner and its size when listed: an entry may
 # not grow, and goes (this list only shrinks) once its unit is split; nothing else may be
 # over. Keep it in step with the code: a unit split is a line deleted here.
-OVERSIZED: dict[str, tuple[str, int]] = {
-    "tamp/motion/show.py:show_motion": ("lead", 84),
-}
+OVERSIZED: dict[str, tuple[str, int]] = {}
 
 
 def unit_sizes(root: Path, package: str = "tamp") -> dict[str, int]:

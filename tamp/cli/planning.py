@@ -24,8 +24,19 @@ from tamp.io import check_writable
 
 
 def add_parsers(sub: SubParsers) -> None:
-    from tamp.planners.registry import ENCODINGS
+    _add_instance_parsers(sub)
+    _add_plan(sub)
+    _add_export(sub)
+    n = sub.add_parser(
+        "planners",
+        help="list the registered planners and their capabilities",
+        description="The planner registry: encodings, costs, optimality, timeouts.",
+    )
+    n.set_defaults(run=run_planners)
 
+
+def _add_instance_parsers(sub: SubParsers) -> None:
+    """generate and belief."""
     g = sub.add_parser(
         "generate",
         help="write a seeded random problem instance (JSON)",
@@ -51,6 +62,10 @@ def add_parsers(sub: SubParsers) -> None:
     add_noise_model_option(b)
     b.set_defaults(run=run_belief)
 
+
+def _add_plan(sub: SubParsers) -> None:
+    from tamp.planners.registry import ENCODINGS
+
     p = sub.add_parser(
         "plan",
         help="solve an instance with a planner and print the validated plan",
@@ -72,6 +87,8 @@ def add_parsers(sub: SubParsers) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     p.set_defaults(run=run_plan)
 
+
+def _add_export(sub: SubParsers) -> None:
     e = sub.add_parser(
         "export",
         help="write the PDDL and HDDL files of an instance",
@@ -97,13 +114,6 @@ def add_parsers(sub: SubParsers) -> None:
         "grounded, with Bernoulli grasp failures; for pyRDDLGym and IPPC planners)",
     )  # fmt: skip
     e.set_defaults(run=run_export)
-
-    n = sub.add_parser(
-        "planners",
-        help="list the registered planners and their capabilities",
-        description="The planner registry: encodings, costs, optimality, timeouts.",
-    )
-    n.set_defaults(run=run_planners)
 
 
 def run_generate(args: argparse.Namespace) -> int:

@@ -63,18 +63,8 @@ def show_motion(
     one on ``host``:``port`` (None: the first free port from 7000)."""
     from pydrake.geometry import Meshcat, MeshcatParams
 
-    base = scenario or Scenario()
-    pieces = [PiecePose(p.shape, p.x, p.y, p.yaw_deg, p.label) for p in state.pieces if p.shape]
-    if state.held is not None and state.held.shape in SHAPE_IDS:
-        # Any legal place on the table: the first frame moves it into the gripper.
-        pieces.append(PiecePose(state.held.shape, *PARKING, 0.0, state.held.label))
-    scene = Scenario(
-        time_step=base.time_step,
-        pieces=tuple(pieces),
-        camera=CameraParams(enabled=False),
-        visualise=True,
-        meshcat=MeshcatConfig(host, port),
-    )
+    scene = _scene(state, scenario or Scenario(), host, port)
+    pieces = scene.pieces
     if meshcat is None:
         try:
             meshcat = Meshcat(MeshcatParams(host=host, port=port))
@@ -119,6 +109,27 @@ def show_motion(
     if html is not None:
         write_atomic(html, meshcat.StaticHtml())
     url = str(meshcat.web_url())
+    _serve(serve_s)
+    return Shown(url, html, t0, meshcat)
+
+
+def _scene(state: MotionState, base: Scenario, host: str, port: int | None) -> Scenario:
+    """The state's pieces (the held one parked on the table: the first frame moves it into
+    the gripper) on ``base``'s time step, no camera, shown on Meshcat."""
+    pieces = [PiecePose(p.shape, p.x, p.y, p.yaw_deg, p.label) for p in state.pieces if p.shape]
+    if state.held is not None and state.held.shape in SHAPE_IDS:
+        pieces.append(PiecePose(state.held.shape, *PARKING, 0.0, state.held.label))
+    return Scenario(
+        time_step=base.time_step,
+        pieces=tuple(pieces),
+        camera=CameraParams(enabled=False),
+        visualise=True,
+        meshcat=MeshcatConfig(host, port),
+    )
+
+
+def _serve(serve_s: float | None) -> None:
+    """Keep the server up ``serve_s`` seconds; None: until Ctrl-C, which ends only the wait."""
     if serve_s is None:
         try:
             while True:
@@ -127,4 +138,3 @@ def show_motion(
             pass
     elif serve_s > 0:
         time.sleep(serve_s)
-    return Shown(url, html, t0, meshcat)
