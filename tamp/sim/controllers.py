@@ -2,7 +2,7 @@
 actuators inside the plant plus an inverse-dynamics feed-forward (``Control.PD``, the
 default) or by Drake's ``InverseDynamicsController`` (``Control.INVERSE_DYNAMICS``).
 
-Both need a model of the arm: ``ArmModel`` is a continuous plant of one WAM with its end
+Both need a model of the arm: ``ArmDynamics`` is a continuous plant of one WAM with its end
 effector lumped into one rigid body (the gripper with its fingers open, or the sphere), the
 same URDF as the station, plus a point mass at the TCP set to what the gripper holds
 (``set_payload``), so the feed-forward is exact up to the fingers' travel. Every joint gets
@@ -76,7 +76,7 @@ class Control(StrEnum):
     """Drake's InverseDynamicsController (explicit computed torque)."""
 
 
-class ArmModel:
+class ArmDynamics:
     """A continuous plant of one WAM, base welded at the origin, its end effector lumped."""
 
     def __init__(self, end_effector: str) -> None:
@@ -140,7 +140,7 @@ class Gains:
     kd: tuple[float, ...]
 
 
-def arm_gains(model: ArmModel, q_nominal: Array, control: Control) -> Gains:
+def arm_gains(model: ArmDynamics, q_nominal: Array, control: Control) -> Gains:
     """Equal bandwidth on every joint (module docstring)."""
     w, z = BANDWIDTH, DAMPING_RATIO
     if control is Control.INVERSE_DYNAMICS:
@@ -169,7 +169,7 @@ class Reference:
     end_time: float
 
     @staticmethod
-    def sample(trajectory: Trajectory, model: ArmModel, start_time: float) -> Reference:
+    def sample(trajectory: Trajectory, model: ArmDynamics, start_time: float) -> Reference:
         if trajectory.rows() != ARM_JOINTS or trajectory.cols() != 1:
             raise TampError(
                 f"an arm trajectory must have {ARM_JOINTS} rows and 1 column, got "
@@ -206,7 +206,7 @@ class Reference:
         )
 
     @staticmethod
-    def hold(q: Array, model: ArmModel, start_time: float) -> Reference:
+    def hold(q: Array, model: ArmDynamics, start_time: float) -> Reference:
         """Stand still at ``q`` from ``start_time`` on."""
         still = PiecewisePolynomial.ZeroOrderHold(
             vec([start_time, start_time + KNOT_PERIOD]), np.column_stack([q, q])
@@ -227,7 +227,7 @@ class ArmController:
         builder: DiagramBuilder,
         plant: MultibodyPlant,
         arm: ModelInstanceIndex,
-        model: ArmModel,
+        model: ArmDynamics,
         control: Control,
         gains: Gains,
         q0: Array,

@@ -46,7 +46,7 @@ from pydrake.trajectories import Trajectory
 from tamp.arrays import vec
 from tamp.errors import TampError
 from tamp.sim import station as st
-from tamp.sim.controllers import ArmController, ArmModel, Control, Reference, arm_gains
+from tamp.sim.controllers import ArmController, ArmDynamics, Control, Reference, arm_gains
 from tamp.sim.controllers import set_pd_gains as set_arm_gains
 from tamp.sim.gripper import CLOSED, ContactWatch, GripperController, set_finger_gains
 from tamp.sim.models import SHELL_INNER_RADIUS
@@ -161,7 +161,7 @@ class SimStation:
         self.scenario = scenario
         self.config = config or SimConfig()
         cfg = self.config
-        models = {st.PICKER: ArmModel("gripper"), st.CATCHER: ArmModel("sphere")}
+        models = {st.PICKER: ArmDynamics("gripper"), st.CATCHER: ArmDynamics("sphere")}
         neutral = {st.PICKER: vec(st.NEUTRAL_PICKER), st.CATCHER: vec(st.NEUTRAL_CATCHER)}
         gains = {a: arm_gains(models[a], neutral[a], cfg.control) for a in ARMS}
 

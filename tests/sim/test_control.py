@@ -15,7 +15,7 @@ from tamp.sim import station as st
 from tamp.sim.controllers import (
     BANDWIDTH,
     MIN_STIFFNESS,
-    ArmModel,
+    ArmDynamics,
     Control,
     Reference,
     arm_gains,
@@ -79,7 +79,7 @@ def test_a_trajectory_must_start_where_the_arm_is(sim: SimStation) -> None:
 
 
 def test_reference_feed_forward_is_the_standstill_torque_beyond_the_end() -> None:
-    model = ArmModel("sphere")
+    model = ArmDynamics("sphere")
     q0 = np.array(st.NEUTRAL_CATCHER)
     ref = Reference.sample(joint_move(q0, q0 + MOVE, 1.0), model, start_time=5.0)
     assert ref.start_time == 5.0 and ref.end_time == pytest.approx(6.0)
@@ -89,7 +89,7 @@ def test_reference_feed_forward_is_the_standstill_torque_beyond_the_end() -> Non
 
 
 def test_gains_give_every_joint_the_same_bandwidth_and_some_stiffness() -> None:
-    model = ArmModel("gripper")
+    model = ArmDynamics("gripper")
     q = np.array(st.NEUTRAL_PICKER)
     gains = arm_gains(model, q, Control.PD)
     m = model.mass_diagonal(q)
@@ -101,7 +101,7 @@ def test_gains_give_every_joint_the_same_bandwidth_and_some_stiffness() -> None:
 
 
 def test_the_feed_forward_knows_the_payload() -> None:
-    model = ArmModel("gripper")
+    model = ArmDynamics("gripper")
     q = np.array([0.4, 1.2, -1.1, 0.4, -0.2, 1.1, -0.7])  # reaching out
     zero = np.zeros(7)
     empty = model.inverse_dynamics(q, zero, zero)
