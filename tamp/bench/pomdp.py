@@ -14,11 +14,13 @@ import math
 import statistics
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 from tamp.bench.episodes import EpisodeRecord, EpisodeSpec, default_encoding
+from tamp.bench.runlog import read_runs
 from tamp.domain.generate import generate
 from tamp.executive.events import PlanEvent
-from tamp.executive.loop import ExecutiveConfig, ForcedFailures, run_episode
+from tamp.executive.loop import ExecutiveConfig, run_episode
 from tamp.planners.pomdp.config import DEFAULT_SIMULATIONS, DecisionBudget
 from tamp.worlds.abstract import AbstractWorld, FaultConfig
 
@@ -85,19 +87,13 @@ def quantile(xs: Sequence[float], q: float) -> float:
 
 
 def comparison_specs(
-    episodes: int,
-    pieces: int = 10,
-    simulations: int = DEFAULT_SIMULATIONS,
-    first_seed: int = 0,
-    world: str = "abstract",
+    episodes: int, pieces: int = 10, simulations: int = DEFAULT_SIMULATIONS, first_seed: int = 0
 ) -> list[EpisodeSpec]:
-    """pomcp against the replanners on the same seeded episodes with faults. The policy runs
-    with forced failures off (its ask-or-insert choices are its own); the replanners with
-    the thesis's, which make them follow eq. 4.22 (docs/domain.md section 5)."""
-    faults = COMPARISON_FAULTS if world == "abstract" else FaultConfig(wrong_answer_rate=0.05)
+    """pomcp against the replanners on the same seeded abstract episodes with faults. The
+    policy runs with forced failures off (its ask-or-insert choices are its own); the
+    replanners with the thesis's, which make them follow eq. 4.22 (docs/domain.md section 5)."""
     out = []
     for planner in (POLICY, *REPLANNERS):
-        forced: ForcedFailures = "off" if planner == POLICY else "thesis"
         for seed in range(first_seed, first_seed + episodes):
             out.append(
                 EpisodeSpec(
@@ -105,15 +101,49 @@ def comparison_specs(
                     seed=seed,
                     planner=planner,
                     encoding=default_encoding(planner),
-                    faults=faults,
-                    forced_failures=forced,
-                    experiment="comparison" if world == "abstract" else "drake",
-                    world=world,  # type: ignore[arg-type]
+                    faults=COMPARISON_FAULTS,
+                    forced_failures="off" if planner == POLICY else "thesis",
+                    experiment="comparison",
                     simulations=simulations if planner == POLICY else None,
                     timeout_s=60.0,
                 )
             )
     return out
+
+
+def drake_specs(
+    episodes: int,
+    planners: Sequence[str] = (POLICY, "fast-downward"),
+    pieces: int = 10,
+    simulations: int = DEFAULT_SIMULATIONS,
+) -> list[EpisodeSpec]:
+    """The Drake world's comparison: seeds 0..episodes-1 of the default scene, as
+    bench/drake_world.py runs tamp-htn (``drake_reference_specs``), for other planners
+    (pomcp with forced failures off, its budget in simulations)."""
+    return [
+        EpisodeSpec(
+            pieces,
+            seed,
+            planner,
+            default_encoding(planner),
+            world="drake",
+            forced_failures="off" if planner == POLICY else "thesis",
+            simulations=simulations if planner == POLICY else None,
+        )
+        for planner in planners
+        for seed in range(episodes)
+    ]
+
+
+def drake_reference_specs(episodes: int, pieces: int = 10) -> list[EpisodeSpec]:
+    """tamp-htn's Drake episodes exactly as bench/drake_world.py writes them."""
+    return [EpisodeSpec(pieces, seed, "tamp-htn", "htn", world="drake") for seed in range(episodes)]
+
+
+def records_in(log: Path, specs: Sequence[EpisodeSpec]) -> list[EpisodeRecord]:
+    """The records of ``specs`` a run log holds (read only), in the specs' order."""
+    found = {r["run_id"]: r for r in read_runs(log)}
+    return [EpisodeRecord.from_json(found[s.run_id]) for s in specs if s.run_id in found]
 
 
 def anytime_specs(
@@ -201,3 +231,90 @@ def paired_differences(
         return len(diffs), math.nan, math.nan
     half = 1.96 * statistics.stdev(diffs) / math.sqrt(len(diffs))
     return len(diffs), statistics.fmean(diffs), half
+
+
+def anytime_points(records: Sequence[EpisodeRecord]) -> list[tuple[int, Row]]:
+    """(simulations per decision, the row of its episodes), by budget."""
+    groups: dict[int, list[EpisodeRecord]] = {}
+    for r in records:
+        if r.spec.simulations is not None:
+            groups.setdefault(r.spec.simulations, []).append(r)
+    return [(sims, row(POLICY, rs)) for sims, rs in sorted(groups.items())]
+
+
+def plot_comparison(rows: Sequence[Row], path: Path) -> Path:
+    """Executed cost (mean, 95% interval) and success rate per planner."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib import pyplot as plt
+
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(9, 3.4))
+    names = [r.planner for r in rows]
+    ax.bar(names, [r.mean_cost for r in rows], yerr=[r.ci95 for r in rows], capsize=4,
+           color="#8ab")  # fmt: skip
+    ax.set_ylabel("executed cost (successful episodes)")
+    lo = min(r.mean_cost - 3 * r.ci95 for r in rows)
+    ax.set_ylim(max(0.0, lo), None)
+    bx.bar(names, [r.successes / r.episodes for r in rows], color="#ba8")
+    bx.set_ylabel("success rate")
+    bx.set_ylim(0, 1.05)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def anytime_gaps(
+    anytime: Sequence[EpisodeRecord], comparison: Sequence[EpisodeRecord], other: str
+) -> list[tuple[int, int, float, float]]:
+    """Per budget: (simulations, seeds, mean, 95% half-width) of pomcp's executed cost minus
+    ``other``'s in the comparison, over the seeds both finished: the anytime points ran on
+    different numbers of seeds, so only the paired gap compares them."""
+    theirs = {
+        r.spec.seed: r.summary.executed_cost
+        for r in comparison
+        if r.spec.planner == other and r.summary.success
+    }
+    out = []
+    for sims, _ in anytime_points(anytime):
+        diffs = [
+            r.summary.executed_cost - theirs[r.spec.seed]
+            for r in anytime
+            if r.spec.simulations == sims and r.summary.success and r.spec.seed in theirs
+        ]
+        sd = statistics.stdev(diffs) if len(diffs) > 1 else math.nan
+        mean = statistics.fmean(diffs) if diffs else math.nan
+        out.append((sims, len(diffs), mean, 1.96 * sd / math.sqrt(len(diffs)) if diffs else sd))
+    return out
+
+
+def plot_anytime(
+    points: Sequence[tuple[int, Row]], gaps: Sequence[tuple[int, int, float, float]], other: str,
+    path: Path,
+) -> Path:  # fmt: skip
+    """pomcp's executed cost minus ``other``'s on the same seeds, and the seconds per
+    decision, against simulations per decision."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib import pyplot as plt
+
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(9, 3.4))
+    ax.errorbar([g[0] for g in gaps], [g[2] for g in gaps], yerr=[g[3] for g in gaps],
+                marker="o", capsize=4, label="pomcp")  # fmt: skip
+    ax.axhline(0.0, linestyle="--", color="grey", label=other)
+    ax.set_xscale("log")
+    ax.set_xlabel("simulations per decision")
+    ax.set_ylabel(f"executed cost minus {other}'s\n(same seeds, mean, 95%)")
+    ax.legend(fontsize=8)
+    xs = [s for s, _ in points]
+    bx.plot(xs, [r.decision_s for _, r in points], marker="o")
+    bx.set_xscale("log")
+    bx.set_yscale("log")
+    bx.set_xlabel("simulations per decision")
+    bx.set_ylabel("seconds per decision (mean)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

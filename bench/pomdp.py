@@ -1,0 +1,286 @@
+"""The online POMDP policy against replanning, in closed loop, on the same seeded episodes.
+
+    .venv/bin/python bench/pomdp.py --jobs 2 [--resume]
+
+pomcp (300 simulations per decision), tamp-htn and fast-downward on 200 ten-piece abstract
+episodes with faults (wrong answers, grasp failures, poor grasps); an anytime curve of pomcp
+at 100 to 10,000 simulations per decision on the first seeds; and the Drake world's ten
+seeded episodes: pomcp (and fast-downward) run here, tamp-htn's taken from the run log of
+bench/drake_world.py (bench/results/drake-world/episodes.jsonl) where it holds them. The
+abstract episodes go to run logs under build/bench-pomdp/, the Drake ones to
+bench/results/pomdp-drake/episodes.jsonl (``--resume`` goes on with both). Writes
+bench/results/pomdp.md, pomdp.png, pomdp-anytime.png and pomdp.jsonl (one summary per
+episode, which tests/pomdp/test_bench.py reruns in part).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import shlex
+import sys
+import time
+from collections.abc import Sequence
+from dataclasses import asdict
+from pathlib import Path
+
+from tamp.bench.episodes import EpisodeRecord, run_episodes
+from tamp.bench.machine import machine_line
+from tamp.bench.pomdp import (
+    ANYTIME_SIMULATIONS,
+    COMPARISON_FAULTS,
+    POLICY,
+    REPLANNERS,
+    Row,
+    anytime_gaps,
+    anytime_points,
+    anytime_specs,
+    compare,
+    comparison_specs,
+    drake_reference_specs,
+    drake_specs,
+    paired_differences,
+    plot_anytime,
+    plot_comparison,
+    records_in,
+)
+from tamp.bench.report import markdown_table, write_markdown
+
+ROOT = Path(__file__).resolve().parents[1]
+RESULTS = ROOT / "bench" / "results"
+
+
+def parse(argv: Sequence[str] | None = None) -> argparse.Namespace:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument(
+        "--episodes", type=int, default=200, help="abstract episodes per planner (default 200)"
+    )
+    p.add_argument(
+        "--anytime-episodes",
+        type=int,
+        default=20,
+        help="episodes per budget up to 1000 simulations, half at 3000, a fifth at 10000 (default 20)",
+    )
+    p.add_argument(
+        "--budgets",
+        type=str,
+        default=",".join(map(str, ANYTIME_SIMULATIONS)),
+        help="the anytime curve's simulations per decision, comma-separated",
+    )
+    p.add_argument(
+        "--simulations",
+        type=int,
+        default=300,
+        help="pomcp's budget in the comparisons (default 300)",
+    )
+    p.add_argument(
+        "--drake-episodes",
+        type=int,
+        default=10,
+        help="Drake episodes per planner (default 10; 0: none)",
+    )
+    p.add_argument(
+        "--drake-planners",
+        type=str,
+        default=f"{POLICY},fast-downward",
+        help="the planners run here in the Drake world (default pomcp,fast-downward)",
+    )
+    p.add_argument("--jobs", type=int, default=2, help="episodes at once (default 2)")
+    p.add_argument("--resume", action="store_true", help="go on with the run logs")
+    p.add_argument(
+        "--runs",
+        type=Path,
+        default=ROOT / "build" / "bench-pomdp",
+        help="the abstract run logs' folder (default build/bench-pomdp)",
+    )
+    p.add_argument(
+        "--drake-runs",
+        type=Path,
+        default=RESULTS / "pomdp-drake",
+        help="the Drake run log's folder (default bench/results/pomdp-drake)",
+    )
+    p.add_argument(
+        "--drake-reference",
+        type=Path,
+        default=RESULTS / "drake-world" / "episodes.jsonl",
+        help="the run log holding tamp-htn's Drake episodes (bench/drake_world.py's)",
+    )
+    p.add_argument(
+        "--reading",
+        type=Path,
+        default=RESULTS / "pomdp-reading.md",
+        help="Markdown appended to the report: the reading of the figures (default "
+        "bench/results/pomdp-reading.md, where it exists)",
+    )
+    p.add_argument("-o", "--output", type=Path, default=RESULTS / "pomdp.md", help="the report")
+    return p.parse_args(argv)
+
+
+def _ci(r: Row) -> str:
+    ci = "-" if math.isnan(r.ci95) else f"{r.ci95:.2f}"
+    return f"{r.mean_cost:.2f} ± {ci}"
+
+
+HEADER = ("planner", "success", "cost (mean ± 95%)", "questions", "replans", "decisions",
+          "s per decision", "s per action", "wrong answers", "grasp failures")  # fmt: skip
+
+
+def table(rows: Sequence[Row]) -> list[str]:
+    cells = [
+        (r.planner, f"{r.successes}/{r.episodes}", _ci(r), f"{r.questions:.2f}",
+         f"{r.replans:.2f}", f"{r.decisions:.1f}", f"{r.decision_s:.3f}",
+         f"{r.per_action_s:.3f}", f"{r.wrong_answers:.2f}", f"{r.grasp_failures:.2f}")
+        for r in rows
+    ]  # fmt: skip
+    return markdown_table(HEADER, cells)
+
+
+def pairs_line(records: Sequence[EpisodeRecord], others: Sequence[str]) -> str:
+    parts = []
+    for b in others:
+        n, d, h = paired_differences(records, POLICY, b)
+        parts.append(f"vs {b}: {d:+.2f} ± {h:.2f} over {n}")
+    return (
+        "Paired on the seeds both finished (pomcp's executed cost minus the other's, mean ± 95%): "
+        + "; ".join(parts) + "."
+    )  # fmt: skip
+
+
+def abstract_section(args: argparse.Namespace, records: Sequence[EpisodeRecord]) -> list[str]:
+    return [
+        f"## {args.episodes} ten-piece abstract episodes with faults",
+        "",
+        f"Seeds 0..{args.episodes - 1}, the same instances, tables, grasps and users for every "
+        f"planner. Faults: {COMPARISON_FAULTS.label} (the rates the policy's model assumes). "
+        f"pomcp: {args.simulations} simulations per decision, forced failures off (its "
+        "ask-or-insert choices are its own); tamp-htn and fast-downward: plan, execute, "
+        "replan on every surprise, with the thesis's forced failures. Costs are those executed, "
+        "over the successful episodes; a decision is a plan (replanners) or a macro (pomcp); "
+        "seconds per decision and per action are means.",
+        "",
+        *table(compare(records)),
+        "",
+        pairs_line(records, REPLANNERS),
+        "",
+        "![comparison](pomdp.png)",
+        "",
+    ]
+
+
+def anytime_section(
+    args: argparse.Namespace, records: Sequence[EpisodeRecord], comparison: Sequence[EpisodeRecord]
+) -> list[str]:
+    gaps = anytime_gaps(records, comparison, "tamp-htn")
+    rows = [
+        (str(s), str(r.episodes), f"{r.successes}/{r.episodes}", _ci(r),
+         f"{g[2]:+.2f} ± {g[3]:.2f} over {g[1]}", f"{r.decision_s:.3f}")
+        for (s, r), g in zip(anytime_points(records), gaps, strict=True)
+    ]  # fmt: skip
+    header = ("simulations", "episodes", "success", "cost (mean ± 95%)",
+              "minus tamp-htn (same seeds)", "s per decision")  # fmt: skip
+    return [
+        "## Anytime: executed cost against simulations per decision",
+        "",
+        f"pomcp on the first seeds of the comparison, the same faults: {args.anytime_episodes} "
+        "episodes per budget up to 1000 simulations, half of them at 3000 and a fifth at "
+        "10,000 (the CPU time of the larger budgets). The points ran on different seeds, so "
+        "their means compare only through the paired gap to tamp-htn's executed cost on the "
+        "same seeds (the comparison's episodes).",
+        "",
+        *markdown_table(header, rows),
+        "",
+        "![anytime](pomdp-anytime.png)",
+        "",
+    ]
+
+
+def drake_section(
+    args: argparse.Namespace, records: Sequence[EpisodeRecord], reference: int
+) -> list[str]:
+    if not records:
+        return []
+    ran = ", ".join(
+        f"{p} {sum(r.spec.planner == p for r in records)}" for p in dict.fromkeys(
+            r.spec.planner for r in records)
+    )  # fmt: skip
+    others = [p for p in ("tamp-htn", "fast-downward") if any(r.spec.planner == p for r in records)]
+    return [
+        f"## Drake world: {args.drake_episodes} seeded ten-piece episodes",
+        "",
+        "The default scene laid out by seeds 0.., as bench/drake_world.py runs tamp-htn; no "
+        "wrong answers, grasps and insertions fail by physics. Episodes per planner: "
+        f"{ran} (tamp-htn's {reference} from {args.drake_reference.relative_to(ROOT)}). "
+        f"pomcp: {args.simulations} simulations per decision, forced failures off.",
+        "",
+        *table(compare(records)),
+        "",
+        pairs_line(records, others) if others else "",
+        "",
+    ]
+
+
+def summaries(records: Sequence[EpisodeRecord]) -> str:
+    lines = [
+        {"experiment": r.spec.experiment, "world": r.spec.world, "planner": r.spec.planner,
+         "seed": r.spec.seed, "simulations": r.spec.simulations, "summary": asdict(r.summary)}
+        for r in records
+    ]  # fmt: skip
+    return "".join(json.dumps(s) + "\n" for s in lines)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = parse(argv)
+    start = time.perf_counter()
+    force = not args.resume
+    specs = comparison_specs(args.episodes, simulations=args.simulations)
+    comparison = run_episodes(
+        specs, args.runs / "comparison", args.jobs, resume=args.resume, force=force
+    )
+    budgets = tuple(int(b) for b in args.budgets.split(","))
+    any_specs = anytime_specs(args.anytime_episodes, simulations=budgets)
+    anytime = run_episodes(
+        any_specs, args.runs / "anytime", args.jobs, resume=args.resume, force=force
+    )
+    runs = [comparison, anytime]
+    reference = records_in(args.drake_reference, drake_reference_specs(args.drake_episodes))
+    if args.drake_episodes > 0:
+        planners = args.drake_planners.split(",")
+        d_specs = drake_specs(args.drake_episodes, planners, simulations=args.simulations)
+        runs.append(
+            run_episodes(d_specs, args.drake_runs, args.jobs, resume=args.resume, force=force)
+        )
+    drake = [r for run in runs[2:] for r in run.records]
+    lost = [x for run in runs for x in run.lost]
+    wall = time.perf_counter() - start
+    total = sum(run.total_wall_time_s for run in runs)
+    command = "bench/pomdp.py " + " ".join(
+        shlex.quote(a) for a in (argv or sys.argv[1:]) if a != "--resume"
+    )
+    out = args.output
+    lines = [
+        "# The online POMDP policy against replanning",
+        "",
+        f"`.venv/bin/python {command.strip()}`: {total:.0f} s of wall time over the calls "
+        f"that ran its episodes. Machine: {machine_line()}.",
+        "",
+        *abstract_section(args, comparison.records),
+        *anytime_section(args, anytime.records, comparison.records),
+        *drake_section(args, [*reference, *drake], len(reference)),
+    ]  # fmt: skip
+    if args.reading.exists():
+        lines += args.reading.read_text().splitlines()
+    rows = compare(comparison.records)
+    plot_comparison(rows, out.with_name("pomdp.png"))
+    gaps = anytime_gaps(anytime.records, comparison.records, "tamp-htn")
+    points = anytime_points(anytime.records)
+    plot_anytime(points, gaps, "tamp-htn", out.with_name("pomdp-anytime.png"))
+    all_records = [*comparison.records, *anytime.records, *reference, *drake]
+    out.with_suffix(".jsonl").write_text(summaries(all_records))
+    write_markdown(out, lines)
+    print(f"wrote {out} ({len(all_records)} episodes, {wall:.0f} s)")
+    return 1 if lost else 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
