@@ -58,7 +58,8 @@ def read_log(path: Path) -> dict[str, Any]:
         log = json.loads(text)
     except json.JSONDecodeError as e:
         where = f"{e.msg} (line {e.lineno}, column {e.colno})"
-        if e.pos >= len(text.rstrip()) - 1:  # the text ends where JSON was still expected
+        # The text ends where JSON was still expected, or inside a string it opened.
+        if e.pos >= len(text.rstrip()) - 1 or e.msg.startswith("Unterminated string"):
             raise LogError(f"{path}: truncated: its JSON stops early: {where}") from None
         raise LogError(f"{path}: not JSON, so not an episode log: {where}") from None
     check_log(log, str(path))

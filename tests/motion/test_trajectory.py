@@ -33,8 +33,9 @@ from tamp.motion.types import (
 from tamp.sim import station as st
 
 # A catcher posture reaching across the table between two picker postures over it, so that
-# the straight joint-space line between them passes through the catcher's arm.
-BLOCKING_CATCHER = (0.226, 0.911, -0.73, 1.382, 0.0, 0.0, 0.0)
+# the straight joint-space line between them passes through the catcher's arm (the elbow at
+# 1.2 rad: at 1.382 the hollow ball's collars leave no way around within the budget).
+BLOCKING_CATCHER = (0.226, 0.911, -0.73, 1.2, 0.0, 0.0, 0.0)
 PICKER_A = (-0.322, 0.891, -0.012, 2.107, 0.034, 0.144, 0.0)
 PICKER_B = (0.478, 1.119, 0.058, 1.373, -0.085, 0.649, 0.0)
 
@@ -101,7 +102,7 @@ def test_the_fine_check_catches_a_1cm_penetration(planner: Any) -> None:
     piece = TablePiece("p", 0.75, 0.10, 0.0, "hexagon")
     state = MotionState(st.NEUTRAL_PICKER, st.NEUTRAL_CATCHER, (piece,))
     model.set_state(state)
-    top = poses.GRASP_Z + 0.015  # the piece's top face
+    top = poses.GRASP_Z - poses.GRASP_RISE + 0.015  # the piece's top face
     z = top - 0.01 + 0.013  # finger tips 1 cm below it (they reach 0.013 beyond the TCP)
     ik = planner.solvers[Arm.PICKER]
     nominal = np.array(poses.TABLE_POSTURE)

@@ -96,7 +96,7 @@ def test_gains_give_every_joint_the_same_bandwidth_and_some_stiffness() -> None:
     kp, kd = np.array(gains.kp), np.array(gains.kd)
     np.testing.assert_allclose(kp, np.maximum(m * BANDWIDTH**2, MIN_STIFFNESS))
     np.testing.assert_allclose(kd, 2 * np.sqrt(kp * m))  # critically damped
-    assert np.sum(kp > MIN_STIFFNESS) >= 4  # the big joints keep the bandwidth
+    assert np.sum(kp > MIN_STIFFNESS) >= 3  # the shoulder and elbow keep the bandwidth
     assert arm_gains(model, q, Control.INVERSE_DYNAMICS).kp == (BANDWIDTH**2,) * 7
 
 

@@ -99,13 +99,13 @@ def _grasp(sim: SimStation, ik: PickerIK, label: str) -> np.ndarray:
 
 
 def test_a_piece_knocked_out_of_the_hand_falls(sim: SimStation, ik: PickerIK) -> None:
-    """Fault injection: set_piece_pose moves the held piece; it falls to the table."""
+    """Fault injection: truth.set_piece_pose moves the held piece; it falls to the table."""
     label = "cross"
     q_lift = _grasp(sim, ik, label)
     assert sim.truth.held_piece() == label
     X = sim.truth.piece_pose(label)
     shifted = vec(np.asarray(X.translation()) + np.array([0.0, 0.08, 0.0]))
-    sim.set_piece_pose(label, RigidTransform(X.rotation(), shifted))
+    sim.truth.set_piece_pose(label, RigidTransform(X.rotation(), shifted))
     sim.advance(1.0)
     assert sim.truth.held_piece() is None
     assert sim.truth.piece_pose(label).translation()[2] == pytest.approx(REST_Z, abs=2e-4)
@@ -127,7 +127,7 @@ def test_removed_pieces_leave_the_scene_and_the_camera(sim: SimStation) -> None:
     assert sim.truth.piece_pose(label).translation()[2] == pytest.approx(-PARK_DEPTH)
     assert body[label] not in set(np.unique(sim.render().label).tolist())
     # A removed piece can be put back (e.g. to replay a scene): it falls and rests again.
-    sim.set_piece_pose(label, RigidTransform(vec([0.78, 0.33, REST_Z + 0.01])))
+    sim.truth.set_piece_pose(label, RigidTransform(vec([0.78, 0.33, REST_Z + 0.01])))
     assert label not in sim.truth.asleep()
     sim.advance(0.6)
     assert sim.truth.piece_pose(label).translation()[2] == pytest.approx(REST_Z, abs=2e-4)

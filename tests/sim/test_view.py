@@ -85,7 +85,9 @@ def test_render_shows_the_table_and_every_piece_colour(tmp_path: Path) -> None:
     assert _near(rgb, TABLE_RGBA).mean() > 0.5  # the table fills most of the view
     counts = {c: int(_near(rgb, rgb_c, tol=60).sum()) for c, rgb_c in COLOUR_RGB.items()}
     pieces = {get_shape(p.shape).colour for p in default_scenario().pieces}
-    assert all(counts[c] > 200 for c in pieces), counts
+    # Over 100 pixels each: the ball (cavity up, at the insertion point) hides part of a
+    # piece in the slot beside it.
+    assert all(counts[c] > 100 for c in pieces), counts
     print(counts)
 
 
