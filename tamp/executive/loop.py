@@ -325,11 +325,10 @@ def _execute_plan(
         _observe(action, outcome, after, t)
         replan = _compare(action, outcome, t)
         if isinstance(action, ReceiveFeedback):
-            try:
-                after.planning_instance  # noqa: B018 - validates the new commitment
-            except InstanceError as e:  # contradicts what failed insertions proved
+            why = _inconsistent(belief, after, action.blob, outcome.answer)
+            if why is not None:  # contradicts what failed insertions proved
                 return belief, ReplanEvent(
-                    t.steps, ReplanReason.INCONSISTENT_ANSWER, f"answer ignored: {e}"
+                    t.steps, ReplanReason.INCONSISTENT_ANSWER, f"answer ignored: {why}"
                 )
         t.events.append(belief_event(t.steps, after, world, t.events))  # for the replay
         belief = after
@@ -338,6 +337,20 @@ def _execute_plan(
     if belief.done:
         return belief, None
     return belief, ReplanEvent(t.steps, ReplanReason.PLAN_EXHAUSTED, "pieces remain")
+
+
+def _inconsistent(
+    before: BeliefState, after: BeliefState, blob: str, answer: str | None
+) -> str | None:
+    """Why the user's answer cannot be taken: it names a shape whose cavity the blob already
+    failed to enter, or it leaves no consistent instance; None when it can."""
+    if (blob, answer) in before.excluded:
+        return f"{blob} already failed to go into the {answer} cavity"
+    try:
+        after.planning_instance  # noqa: B018 - validates the new commitment
+    except InstanceError as e:
+        return str(e)
+    return None
 
 
 def _direct(action: Action, belief: BeliefState) -> bool:

@@ -18,6 +18,7 @@ from tamp.executive.loop import (
     ExecutiveConfig,
     Replanning,
     _entropy_rose,
+    _inconsistent,
     run_episode,
     solve_with,
 )
@@ -207,3 +208,14 @@ def test_the_executive_hands_its_planner_a_typed_configuration() -> None:
     assert config.planning == Replanning("fast-downward", "classical", 30.0, 2048)
     assert run_episode(AbstractWorld(generate(1, 3), 3), config, recording).summary.success
     assert seen == [config.planning]
+
+
+def test_an_answer_naming_a_cavity_the_blob_failed_to_enter_is_ignored() -> None:
+    inst = generate(3, 2, colours=["blue"])
+    a, b = inst.shapes[0].id, inst.shapes[1].id
+    held = replace(BeliefState.from_instance(inst), holding="d1", picker=SHOW)
+    jammed = held.apply(Insert("d1", a), Outcome(False))  # a is ruled out for d1
+    told = jammed.apply(ReceiveFeedback("d1", b), Outcome(True, answer=a))
+    assert "already failed to go into the" in str(_inconsistent(jammed, told, "d1", a))
+    fine = jammed.apply(ReceiveFeedback("d1", b), Outcome(True, answer=b))
+    assert _inconsistent(jammed, fine, "d1", b) is None
