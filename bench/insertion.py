@@ -78,7 +78,7 @@ def report(trials: list[Trial], wall_s: float, args: argparse.Namespace) -> list
         f"Machine: {machine_line()}; {len(trials)} pushes in {wall_s:.0f} s.",
         "",
         "Each push: the held piece is brought to its cavity (facing up) off by the commanded "
-        "shift along the pads and turn about the axis, and pushed once with the 5 N force "
+        "shift along the pads and turn about the axis, and pushed once with the 2.5 N force "
         "limit. *Sensed in*: the push ran its course (the piece's bottom 8 mm past the collar) "
         "as the joint encoders tell; *fits*: the outlines' judgement on the true start pose "
         "(offset, turn and tilt as the simulator knows them); *upright*: the same judgement with "

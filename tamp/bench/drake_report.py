@@ -56,6 +56,45 @@ EPISODE_HEADER = (
 )  # fmt: skip
 
 
+def time_rows(records: Sequence[EpisodeRecord]) -> list[list[str]]:
+    """Median seconds per episode by part, and each part's share of the wall time."""
+    parts: dict[str, list[float]] = {
+        "simulation (AdvanceTo)": [], "task planning (planner processes)": [],
+        "motion planning (IK, trajectory optimisation)": [], "camera rendering": [],
+        "perception (OpenCV pipeline)": [], "the rest (executive, belief, validation, start-up)": [],
+    }  # fmt: skip
+    for r in records:
+        w = _world(r)
+        wall = float(w.get("wall_s", r.summary.wall_time_s))
+        known = [
+            float(w.get("sim_wall_s", 0.0)), r.summary.planning_time_s, _stat(r, "motion_s"),
+            _stat(r, "render_s"), _stat(r, "perception_s"),
+        ]  # fmt: skip
+        for values, v in zip(parts.values(), [*known, wall - sum(known)], strict=True):
+            values.append(v)
+    walls = [float(_world(r).get("wall_s", r.summary.wall_time_s)) for r in records]
+    total = statistics.median(walls) if walls else math.nan
+    return [
+        [name, f"{statistics.median(v):.1f}", f"{100 * statistics.median(v) / total:.0f}%"]
+        for name, v in parts.items()
+        if v
+    ]
+
+
+def step_line(records: Sequence[EpisodeRecord]) -> str:
+    """What one simulation step costs, and what the contact costs on top of a step at rest."""
+    steps = sum(int(_world(r).get("steps", 0)) for r in records)
+    cpu = sum(float(_world(r).get("sim_cpu_s", 0.0)) for r in records)
+    sim = sum(float(_world(r).get("sim_time_s", 0.0)) for r in records)
+    if not steps or not sim:
+        return "No simulation steps were recorded."
+    return (
+        f"The simulator took {steps} steps over {sim:.0f} s simulated, "
+        f"{1000 * cpu / steps:.3f} ms of CPU per step ({sim / cpu:.2f}x real time by the "
+        "simulator's own CPU clock)."
+    )
+
+
 def insertions(records: Sequence[EpisodeRecord]) -> list[dict[str, Any]]:
     return [i for r in records for i in _world(r).get("insertions", [])]
 
@@ -110,6 +149,12 @@ def report_lines(
         "failed insertion is retried by the executive after a replan.",
         "",
         *markdown_table(EPISODE_HEADER, episode_rows(records)),
+        "",
+        "## Where the time goes",
+        "",
+        *markdown_table(["part", "median s per episode", "share of wall"], time_rows(records)),
+        "",
+        step_line(records),
         "",
         "## Predicted against observed insertion success",
         "",

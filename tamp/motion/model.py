@@ -505,18 +505,22 @@ class ArmModel:
         frame = self.tcp if self.tcp is not None else self.link7.body_frame()
         return frame.CalcPoseInWorld(self._fk_context)
 
-    def nudged(self, q: Array, offset_T: Iterable[float], steps: int = 3) -> Array:
+    def nudged(
+        self, q: Array, offset_T: Iterable[float], steps: int = 3, turn: float = 0.0
+    ) -> Array:
         """``q`` moved so that the TCP shifts by ``offset_T`` (metres, in its own frame) and
-        keeps its orientation: Gauss-Newton steps on the TCP's spatial Jacobian (for shifts of
-        millimetres, where a full IK solve would be a thousand times the work)."""
+        turns by ``turn`` (rad) about its own z, keeping its orientation otherwise:
+        Gauss-Newton steps on the TCP's spatial Jacobian (for shifts of millimetres and turns
+        of degrees, where a full IK solve would be a thousand times the work)."""
         frame = self.tcp if self.tcp is not None else self.link7.body_frame()
         X0 = self.tcp_pose(q)
         p_goal = X0.translation() + X0.rotation().multiply(vec(np.asarray(list(offset_T))))
+        R_goal = X0.rotation().multiply(RotationMatrix.MakeZRotation(turn))
         out = np.array(q, float)
         for _ in range(steps):
             X = self.tcp_pose(out)
-            turn = X0.rotation().multiply(X.rotation().inverse()).ToAngleAxis()
-            error = np.concatenate([turn.axis() * turn.angle(), p_goal - X.translation()])
+            turn_left = R_goal.multiply(X.rotation().inverse()).ToAngleAxis()
+            error = np.concatenate([turn_left.axis() * turn_left.angle(), p_goal - X.translation()])
             J = self.plant.CalcJacobianSpatialVelocity(
                 self._fk_context, JacobianWrtVariable.kQDot, frame, vec(np.zeros(3)),
                 self.plant.world_frame(), self.plant.world_frame(),

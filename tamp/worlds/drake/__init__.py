@@ -34,7 +34,7 @@ disturbances); ``tests/worlds/test_drake_truth.py`` checks that nothing else rea
 from tamp.worlds.disturbances import DEFAULT_DISTURBANCE, DEFAULT_DISTURBANCE_RATE, Disturbances
 from tamp.worlds.drake.config import DrakeConfig, DrakeStats, kit_and_layout
 from tamp.worlds.drake.progress import ProgressWorld
-from tamp.worlds.drake.touch import search_shifts
+from tamp.worlds.drake.touch import search_order
 from tamp.worlds.drake.user import Asker
 from tamp.worlds.drake.world import DrakeWorld, Fault
 
@@ -49,5 +49,5 @@ __all__ = [
     "Fault",
     "ProgressWorld",
     "kit_and_layout",
-    "search_shifts",
+    "search_order",
 ]

@@ -17,14 +17,20 @@ presses harder than that. The outcome is read from the progress alone:
   bench/results/insertion.md: passes end at 8.8 to 8.9 mm, wedged pieces at 4 to 7.6 mm,
   pieces on the rim within 3 mm.
 
-The search (``search_shifts``) repeats the push at small shifts along the pads, the one
-direction in which the fingers do not fix the piece, until one goes in or it has felt
-``SEARCH_REACH`` either way. Nothing here reads the simulator's truth: only
+The search (``Toucher.search``) repeats the push at small shifts of the hand along and across
+the pads and small turns of the wrist about the cavity's axis, nearest the plan first (a step
+along the pads counting least), until one goes in or ``MAX_PUSHES`` were felt. Measured on
+held pieces (``SimStation.truth``, by the experimenter): between the shows and the insertion
+the piece slides in the fingers, up to 1.7 mm along the pads and several millimetres along
+the approach axis, and its turn is known to 1 to 3 degrees, while a star's cavity forgives
+about half a millimetre and 2 degrees; where the errors add up past the search's reach the
+insertion fails as a pose miss. Nothing here reads the simulator's truth: only
 ``SimStation.arm_positions`` and the robot's own model and gains.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -53,9 +59,19 @@ STALL = 2e-4
 PUSH_SETTLE = 0.06
 """s the push holds at its end before the progress is read."""
 SEARCH_STEP = 0.0005
-SEARCH_REACH = 0.003
-"""m: the search's step along the pads and how far it feels either way (the smallest cavity
-forgives 0.6 mm, so a 0.5 mm step cannot step over the fit)."""
+SEARCH_REACH = (0.003, 0.001)
+"""m: the search's step and how far it feels either way along the pads and across them (the
+smallest cavity forgives 0.6 mm, so a 0.5 mm step cannot step over the fit)."""
+TURN_STEP = math.radians(1.5)
+TURN_REACH = math.radians(3.0)
+"""rad: the search's turn step about the cavity's axis and how far it turns either way."""
+STEP_COST = (1, 2, 2)
+"""What a step along the pads, across them and turned counts in the search's distance: the
+piece's place along the pads is the least certain (the shows put a trapezoid 1.5 mm off),
+across them the fingers centre it and its turn comes from the table view."""
+MAX_PUSHES = 40
+"""Pushes before the search gives up (a push costs 0.7 s simulated, 0.2 s of CPU): every move
+within four cost units of the plan (along the pads to 2 mm), and some of the next."""
 PROBE_MOVE_TIME = 0.12
 """s of each short move between probes (back up to the standoff, then along the pads)."""
 
@@ -71,6 +87,10 @@ class Push:
     stopped: bool
     """The force limit stopped it (otherwise it ran to PUSH_DEPTH)."""
     sim_time: float
+    turn: float = 0.0
+    """rad about the approach axis from the planned insertion pose."""
+    across: float = 0.0
+    """m across the pads from the planned insertion pose."""
 
     @property
     def went_in(self) -> bool:
@@ -104,10 +124,38 @@ class Search:
         return max((p.depth for p in self.pushes), default=0.0)
 
 
-def search_shifts() -> list[float]:
-    """0, +s, -s, +2s, -2s, ... up to SEARCH_REACH (m along the TCP's x, the pads)."""
-    n = round(SEARCH_REACH / SEARCH_STEP)
-    return [0.0, *(sign * k * SEARCH_STEP for k in range(1, n + 1) for sign in (1, -1))]
+Step = tuple[int, int, int]
+"""A search move in steps: (along the pads, across them, turned)."""
+
+
+def _reach() -> Step:
+    nx, ny = (round(r / SEARCH_STEP) for r in SEARCH_REACH)
+    return nx, ny, round(TURN_REACH / TURN_STEP)
+
+
+def search_order(centre: Step = (0, 0, 0)) -> list[Step]:
+    """Every move within the reaches, nearest ``centre`` first (steps weighted by STEP_COST;
+    at equal distance shifts before turns, then a fixed order)."""
+    nx, ny, nt = _reach()
+    grid = [
+        (i, j, k)
+        for i in range(-nx, nx + 1)
+        for j in range(-ny, ny + 1)
+        for k in range(-nt, nt + 1)
+    ]
+
+    def key(g: Step) -> tuple[int, int, int, list[int]]:
+        d = [a - c for a, c in zip(g, centre, strict=True)]
+        cost = sum(w * abs(v) for w, v in zip(STEP_COST, d, strict=True))
+        return cost, abs(d[2]), abs(d[1]), [-v for v in d]
+
+    return sorted(grid, key=key)
+
+
+def as_move(step: Step) -> tuple[float, float, float]:
+    """(m along the pads, m across them, rad about the approach axis)."""
+    i, j, k = step
+    return i * SEARCH_STEP, j * SEARCH_STEP, k * TURN_STEP
 
 
 def axial_stiffness(model: ArmModel, gains: Array, q: Array) -> float:
@@ -130,7 +178,7 @@ class Toucher:
         self.arm = arm
         self.command = command
 
-    def push(self, q_start: Array, shift: float) -> Push:
+    def push(self, q_start: Array, shift: float, turn: float = 0.0, across: float = 0.0) -> Push:
         """Push from ``q_start`` (the standoff) along the approach axis (module docstring)."""
         t0 = self.sim.time
         travel = INSERT_STANDOFF + PUSH_DEPTH
@@ -165,18 +213,25 @@ class Toucher:
 
         self.sim.follow(self.arm, move, settle=PUSH_SETTLE, until=guard)
         depth = progress(self.sim.arm_positions(self.arm)) - INSERT_STANDOFF
-        return Push(shift, depth, stopped, self.sim.time - t0)
+        return Push(shift, depth, stopped, self.sim.time - t0, turn, across)
 
     def search(self, q_insert: Array) -> Search:
-        """Push at each of ``search_shifts`` until one goes in (module docstring)."""
+        """Push at each of the first MAX_PUSHES moves of ``search_order`` until one goes in
+        (module docstring). Depth does not guide it: a wedged piece stops at the same depth
+        wherever it is off (measured: 4.4 to 4.7 mm over 40 moves of a star)."""
         found = Search()
         q_last: Array | None = None
-        for shift in search_shifts():
-            q_start = self.model.nudged(q_insert, (shift, 0.0, 0.0)) if shift else q_insert
+        for step in search_order()[:MAX_PUSHES]:
+            along, across, turn = as_move(step)
+            q_start = (
+                self.model.nudged(q_insert, (along, across, 0.0), turn=turn)
+                if any(step)
+                else q_insert
+            )
             if q_last is not None:
                 self._step(q_last)  # back up to the standoff before moving sideways
                 self._step(q_start)
-            push = self.push(q_start, shift)
+            push = self.push(q_start, along, turn, across)
             found.pushes.append(push)
             if push.went_in:
                 break

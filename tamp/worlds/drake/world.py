@@ -62,9 +62,12 @@ from tamp.worlds.drake.user import Asker, SimulatedUser
 
 _FINE_KINDS = frozenset({PoseKind.GRASP, PoseKind.PRE_INSERT, PoseKind.INSERT})
 SHOW_CORRECTION = 0.0
-"""Weight of the show's rotation in correcting the planned grasp before an insertion. Off:
-measured on a held triangle, the show's rotation relative to the planned grasp carried a
-bias of about 1 degree against an in-hand turn of 0.3 degree, so correcting made it worse."""
+"""Weight of the shows' fused rotation in correcting the planned grasp before an insertion.
+Off: measured on held pieces, the shows' rotation relative to the planned grasp carries a bias
+of 0.1 to 1 degree on triangles, crosses and circular sectors, more than their in-hand turn,
+so correcting made their insertions worse (a ten-piece episode's circular sector jammed);
+only a star5 that turned 1.7 degrees in the fingers was helped. The touch search turns the
+wrist instead (``tamp.worlds.drake.touch``)."""
 SERVO_ROUNDS = 3
 SERVO_TOLERANCE = 5e-4
 """rad: the joint error the world leaves at a grasp or an insertion."""
@@ -386,7 +389,7 @@ class DrakeWorld:
         self._let_go()
         self.sim.open_gripper()
         self._relocate(blob)
-        return Outcome(False, message=f"{blob} fell from the hand")
+        return Outcome(False, message=f"{blob} fell from the hand", dropped=True)
 
     # --- helpers -----------------------------------------------------------------------------
 
