@@ -55,8 +55,10 @@ def run_episode(args: argparse.Namespace, page: Path, log: Path) -> None:
     command += [str(args.pieces), "--seed", str(args.seed), "--quiet"]
     command += ["--record", str(page), "--log", str(log)]
     print("running", " ".join(shlex.quote(c) for c in command[2:]), flush=True)
-    if subprocess.run(command, check=False).returncode != 0:
-        raise SystemExit("the episode failed: no page to measure")
+    # Exit 1 is an episode that did not finish its kit: still a replay to watch and measure.
+    code = subprocess.run(command, check=False).returncode
+    if code not in (0, 1) or not page.exists() or not log.exists():
+        raise SystemExit(f"the episode ended with exit {code}: no page to measure")
 
 
 def moment_rows(checks: list[MomentCheck], model: dict[str, object]) -> list[str]:
