@@ -2,7 +2,7 @@
 
     .venv/bin/python bench/calibration.py [--targets abstract,drake-default,drake-hard]
         [--scenes 60] [--abstract-scenes 150] [--looks 4] [--seed 60000]
-        [--episodes DIR_THESIS,DIR_CALIBRATED]
+        [--drake-episodes THESIS,CALIBRATED] [--abstract-episodes THESIS,CALIBRATED]
 
 Writes bench/results/calibration.md, calibration.json (every predicted probability and
 outcome, which --report-only rereads) and one plot per target, calibration-TARGET.png.
@@ -12,8 +12,8 @@ written by ``tamp calibrate`` on seeds from 70000); the held-out scenes use seed
 ``tamp.perception.calibrate.heldout_rendered``). The figures are those of
 ``tamp.bench.reliability``: (a) P(most likely shape), (b) predicted insertion success
 against the judge (the rendered world: the geometric judgement, not physics), (c) the
-coverage of the position belief. --episodes adds the closed-loop table from two
-``tamp evaluate`` output folders (thesis, calibrated).
+coverage of the position belief. --drake-episodes and --abstract-episodes add the
+closed-loop tables from two episode folders each (thesis, calibrated).
 """
 
 from __future__ import annotations
@@ -21,43 +21,39 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import statistics
 import tempfile
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
+from tamp.belief import k_min, m_min
+from tamp.bench.calibration import HELDOUT_SEED, MODELS, TARGETS, heldout_verdicts
 from tamp.bench.machine import machine_line
-from tamp.bench.reliability import Verdict, plot, reliability, verdict
+from tamp.bench.reliability import (
+    COVERAGE_POINTS,
+    ECE_TARGET,
+    Verdict,
+    plot,
+    reliability,
+    targets,
+)
 from tamp.domain import noise_model as nm
 from tamp.domain.params import Params
 
 ROOT = Path(__file__).resolve().parents[1]
-MODELS = ROOT / "tamp" / "data" / "noise-models"
-TARGETS = ("abstract", "drake-default", "drake-hard")
 
 
 def measure(target: str, args: argparse.Namespace) -> dict[str, Verdict]:
     """Held-out scenes of the target's world, and both beliefs' figures on them."""
-    model = nm.load(MODELS / f"{target}.json")
     if target == "abstract":
-        from tamp.bench.calibration import abstract_judge, heldout_abstract
+        return heldout_verdicts(target, args.abstract_scenes, args.looks, args.seed)
+    from tamp.sim.models import offline_environment
 
-        scenes = heldout_abstract(args.abstract_scenes, args.looks, args.seed)
-        judge = abstract_judge(Params(), args.seed)
-        world = "abstract"
-    else:
-        from tamp.perception.calibrate import geometric_judge, heldout_rendered
-        from tamp.sim.models import offline_environment
-
-        with tempfile.TemporaryDirectory() as cache:
-            os.environ.update(offline_environment(Path(cache)))
-            scenes = heldout_rendered(args.scenes, args.looks, args.seed, target.split("-")[1])
-        judge, world = geometric_judge, "drake"
-    return {
-        "thesis": verdict(scenes, None, judge, world),
-        "calibrated": verdict(scenes, model, judge, world),
-    }
+    with tempfile.TemporaryDirectory() as cache:
+        os.environ.update(offline_environment(Path(cache)))
+        return heldout_verdicts(target, args.scenes, args.looks, args.seed)
 
 
 def summary_rows(name: str, v: dict[str, Verdict]) -> list[str]:
@@ -72,45 +68,92 @@ def summary_rows(name: str, v: dict[str, Verdict]) -> list[str]:
     return out
 
 
+def target_rows(verdicts: dict[str, dict[str, Verdict]]) -> list[str]:
+    """Issue 22's bars, met or missed, per target and belief."""
+    lines = [
+        "Against the bars (`tamp.bench.reliability.targets`: ECE at most "
+        f"{ECE_TARGET:g}, coverage within {COVERAGE_POINTS:g} points of 68.3 and 95.4):",
+        "",
+        "| world | belief | (a) | (b) | (c) 1 sigma | (c) 2 sigma |",
+        "|---|---|---|---|---|---|",
+    ]
+    for t, v in verdicts.items():
+        for belief, x in v.items():
+            met = targets(x)
+            cells = " | ".join("met" if met[k] else "**missed**" for k in ("a", "b", "c1", "c2"))
+            lines.append(f"| {t} | {belief} | {cells} |")
+    return lines
+
+
 def model_rows(target: str) -> str:
     m = nm.load(MODELS / f"{target}.json")
     k = nm.apply(m, Params(), ["cross"])
-    from tamp.belief import k_min, m_min
-
     return (
         f"| {target} | {1000 * m.table.random:.3f} / {1000 * m.table.floor:.3f} | "
         f"{m.show.random:.3f} / {m.show.floor:.3f} | {1000 * m.in_hand.random:.3f} / "
         f"{1000 * m.in_hand.floor:.3f} | {m.fit.true_mean:.3f}, {m.fit.gap:.3f}, "
-        f"{m.fit.slope:.3f}, {m.fit.sigma:.3f} | {k_min(k)} / {m_min(k)} |"
+        f"{m.fit.slope:.3f}, {m.fit.sigma:.3f} | {level(k_min, k)} / {level(m_min, k)} |"
     )
 
 
+def level(least: Callable[[Params], int], params: Params) -> str:
+    """k_min or m_min, or why there is none (a floor above what eps_max allows)."""
+    try:
+        return str(least(params))
+    except ValueError:
+        return "none (floor)"
+
+
+EPISODE_COLUMNS = (
+    ("success", "success", "{:.0f}", sum),
+    ("executed cost", "executed_cost", "{:.2f}", statistics.median),
+    ("actions", "actions", "{:.0f}", statistics.median),
+    ("table looks", "table_observations", "{:.0f}", statistics.median),
+    ("close-up looks", "shows", "{:.0f}", statistics.median),
+    ("questions", "questions", "{:.0f}", statistics.median),
+    ("wrong insertions", "insert_failures", "{:.0f}", sum),
+    ("wall s", "wall_time_s", "{:.0f}", statistics.median),
+)
+
+
 def episode_table(dirs: Sequence[Path]) -> list[str]:
-    """The closed-loop comparison from two evaluate folders (thesis, calibrated)."""
+    """The closed-loop comparison from two episode folders (thesis, calibrated): per belief
+    the successes and wrong insertions summed, the rest the median over the episodes."""
+    from tamp.bench.drake_report import expected_calibration_error, insertions
     from tamp.bench.episodes import EPISODES_FILE, EpisodeRecord
     from tamp.bench.runlog import read_runs
 
     lines = [
-        "| belief | episodes | success | executed cost (mean) | table looks | close-up looks | "
-        "questions | wrong insertions |",
-        "|---|---|---|---|---|---|---|---|",
+        "| belief | episodes | " + " | ".join(c[0] for c in EPISODE_COLUMNS) + " |",
+        "|---|---|" + "---|" * len(EPISODE_COLUMNS),
     ]
+    physical = []
     for name, d in zip(("thesis", "calibrated"), dirs, strict=True):
-        recs = [EpisodeRecord.from_json(r).summary for r in read_runs(d / EPISODES_FILE)]
-        n = len(recs)
-
-        def mean(field: str, recs: list[Any] = recs) -> float:
-            return sum(getattr(r, field) for r in recs) / max(1, len(recs))
-
-        lines.append(
-            f"| {name} | {n} | {sum(r.success for r in recs)} | {mean('executed_cost'):.2f} | "
-            f"{mean('table_observations'):.2f} | {mean('shows'):.2f} | {mean('questions'):.2f} | "
-            f"{mean('insert_failures'):.2f} |"
-        )
+        records = [EpisodeRecord.from_json(r) for r in read_runs(d / EPISODES_FILE)]
+        recs = [r.summary for r in records]
+        cells = [
+            fmt.format(agg([float(getattr(r, f)) for r in recs])) if recs else "-"
+            for _, f, fmt, agg in EPISODE_COLUMNS
+        ]
+        lines.append(f"| {name} | {len(recs)} | " + " | ".join(cells) + " |")
+        tried = insertions(records)
+        if tried:
+            ece = expected_calibration_error(tried)
+            went_in = sum(bool(a["sensed_in"]) for a in tried)
+            physical.append(f"{name} ECE {ece:.3f} ({went_in} of {len(tried)} went in)")
+    if physical:
+        lines += [
+            "",
+            "The belief's predicted success of each insertion in these episodes against the "
+            "physical outcome (what the robot sensed; `tamp.bench.drake_report`): "
+            + "; ".join(physical)
+            + ".",
+        ]
     return lines
 
 
-def markdown(result: dict[str, Any], args: argparse.Namespace) -> str:
+def markdown(result: dict[str, Any]) -> str:
+    args = argparse.Namespace(**result["options"])
     verdicts = {
         t: {b: Verdict.from_json(v) for b, v in d.items()} for t, d in result["targets"].items()
     }
@@ -138,15 +181,16 @@ def markdown(result: dict[str, Any], args: argparse.Namespace) -> str:
         "## Calibration on held-out scenes",
         "",
         "(a) P(most likely shape is true): ECE (cases); (b) predicted insertion success "
-        "(1 - eps) against the outcome: ECE (cases); (c) position coverage: % of per-axis "
-        "errors of the fused table estimate inside 1 / 2 sigma after 1..looks looks (nominal "
-        "68.3 / 95.4); the same for the held piece's rotation.",
+        "(1 - eps) against the outcome: ECE (cases); (c) position coverage: % of the per-axis "
+        "errors in the table plane (x, y) of the fused table estimate inside 1 / 2 sigma "
+        "after 1..looks looks (nominal 68.3 / 95.4); the same for the held piece's rotation.",
         "",
         "| world | belief | (a) ECE | (b) ECE | (c) position 1 / 2 sigma | rotation 1 / 2 sigma |",
         "|---|---|---|---|---|---|",
     ]
     for t, v in verdicts.items():
         lines += summary_rows(t, v)
+    lines += ["", *target_rows(verdicts)]
     lines += [
         "",
         "Decision points of (a): the first planning belief (every blob, from its table row) "
@@ -161,16 +205,10 @@ def markdown(result: dict[str, Any], args: argparse.Namespace) -> str:
     ]
     for t in verdicts:
         lines += [f"![{t}](calibration-{t}.png)", ""]
-    if result.get("episodes"):
-        lines += [
-            "## Closed loop: 200 abstract episodes",
-            "",
-            "`tamp evaluate --pieces 10 --episodes 200 --planners fast-downward` with and "
-            "without `--noise-model tamp/data/noise-models/abstract.json` (seeds 0..199).",
-            "",
-            *result["episodes"],
-            "",
-        ]
+    for world, what in (("drake", "10 Drake episodes"), ("abstract", "abstract episodes")):
+        if world in result.get("episodes", {}):
+            ep = result["episodes"][world]
+            lines += [f"## Closed loop: {what}", "", ep["about"], "", *ep["table"], ""]
     return "\n".join(lines) + "\n"
 
 
@@ -185,11 +223,21 @@ def main(argv: Sequence[str] | None = None) -> int:
         "--abstract-scenes", type=int, default=150, help="held-out abstract scenes (default 150)"
     )
     p.add_argument("--looks", type=int, default=4, help="looks per scene (default 4)")
-    p.add_argument("--seed", type=int, default=60_000, help="first held-out seed (default 60000)")
     p.add_argument(
-        "--episodes", default=None,
-        help="two tamp evaluate output folders, thesis,calibrated: add the closed-loop table",
-    )  # fmt: skip
+        "--seed",
+        type=int,
+        default=HELDOUT_SEED,
+        help=f"first held-out seed (default {HELDOUT_SEED})",
+    )
+    for world in ("drake", "abstract"):
+        p.add_argument(
+            f"--{world}-episodes", default=None, metavar="THESIS,CALIBRATED",
+            help=f"two {world} episode folders (tamp evaluate -o, bench/drake_world.py -o): "
+            "add the closed-loop table",
+        )  # fmt: skip
+        p.add_argument(
+            f"--{world}-about", default="", help=f"what the {world} episodes were, the commands"
+        )
     p.add_argument(
         "--out", type=Path, default=ROOT / "bench" / "results", help="results dir (default "
         "bench/results)",
@@ -205,13 +253,18 @@ def main(argv: Sequence[str] | None = None) -> int:
         result = json.loads(path.read_text())
     else:
         start = time.perf_counter()
-        result = {"targets": {}}
+        options = {k: getattr(args, k) for k in ("scenes", "abstract_scenes", "looks", "seed")}
+        result = {"options": options, "targets": {}}
         for t in args.targets.split(","):
             result["targets"][t] = {b: v.to_json() for b, v in measure(t, args).items()}
         result["wall_s"] = time.perf_counter() - start
         result["machine"] = machine_line()
-    if args.episodes:
-        result["episodes"] = episode_table([Path(d) for d in args.episodes.split(",")])
+    for world in ("drake", "abstract"):
+        dirs = getattr(args, f"{world}_episodes")
+        if dirs:
+            table = episode_table([Path(d) for d in dirs.split(",")])
+            about = getattr(args, f"{world}_about")
+            result.setdefault("episodes", {})[world] = {"about": about, "table": table}
     for t, d in result["targets"].items():
         plot(
             {b: Verdict.from_json(v) for b, v in d.items()},
@@ -219,7 +272,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             str(args.out / f"calibration-{t}.png"),
         )
     path.write_text(json.dumps(result, indent=1) + "\n")
-    (args.out / "calibration.md").write_text(markdown(result, args))
+    (args.out / "calibration.md").write_text(markdown(result))
     print(f"wrote {args.out / 'calibration.md'}")
     return 0
 

@@ -21,11 +21,13 @@ The Drake world's measurement is ``tamp.perception.calibrate.measure_rendered``.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 
 from tamp import __version__
 from tamp.belief import angular_difference
+from tamp.bench.reliability import Verdict, verdict
 from tamp.domain.actions import Insert, ObserveTable, Pick, ShowBlob
 from tamp.domain.generate import generate
 from tamp.domain.instance import BlobTruth
@@ -38,12 +40,18 @@ from tamp.domain.noise_fit import (
     insertion_trials,
 )
 from tamp.domain.noise_model import NoiseModel, Provenance, Tolerance
+from tamp.domain.noise_model import load as load_model
 from tamp.domain.params import Params
 from tamp.domain.shapes import SHAPE_IDS, get_shape
 from tamp.worlds.abstract import AbstractWorld, FaultConfig
 
 CALIBRATION_SEED = 70_000
 """Calibration scenes use seeds from here; the report's held-out scenes lie below it."""
+HELDOUT_SEED = 60_000
+"""The calibration report's held-out scenes use seeds from here."""
+MODELS = Path(__file__).resolve().parents[1] / "data" / "noise-models"
+"""The committed noise models, one per target: abstract, drake-default, drake-hard."""
+TARGETS = ("abstract", "drake-default", "drake-hard")
 
 # ----------------------------------------------------------------------------- abstract
 
@@ -197,3 +205,28 @@ def heldout_abstract(scenes: int, looks: int, seed: int) -> list[HeldOutScene]:
             )
         )
     return out
+
+
+def heldout_verdicts(
+    target: str, scenes: int, looks: int, seed: int = HELDOUT_SEED
+) -> dict[str, Verdict]:
+    """Held-out scenes of a target's world (abstract, or drake-PROFILE: the rendered world
+    needs Drake's offline environment set) and both beliefs' figures on them: the thesis's
+    parameters and the target's committed noise model. Both beliefs meet the same
+    outcomes: each gets a judge of its own from the same seed."""
+    if target not in TARGETS:
+        raise ValueError(f"target: expected one of {', '.join(TARGETS)}, got {target!r}")
+    model = load_model(MODELS / f"{target}.json")
+    if target == "abstract":
+        held = heldout_abstract(scenes, looks, seed)
+        judges = [abstract_judge(Params(), seed) for _ in range(2)]
+        world = "abstract"
+    else:
+        from tamp.perception.calibrate import geometric_judge, heldout_rendered
+
+        held = heldout_rendered(scenes, looks, seed, target.split("-")[1])
+        judges, world = [geometric_judge, geometric_judge], "drake"
+    return {
+        "thesis": verdict(held, None, judges[0], world),
+        "calibrated": verdict(held, model, judges[1], world),
+    }

@@ -10,8 +10,9 @@ for two beliefs: the thesis's parameters and a noise model's. Three questions:
     cavity's tolerance, (1 - eps_pos)(1 - eps_rot(m)), against whether the piece goes in by
     the world's judge (the rendered world: the geometric judgement of
     ``tamp.sim.insertion``, not physics);
-(c) position coverage: the share of the fused table estimates' per-axis errors inside 1 and
-    2 of the belief's standard deviations after k looks (nominal 68.3% and 95.4%).
+(c) position coverage: the share of the fused table estimates' per-axis errors in the table
+    plane (x, y; ``tamp.domain.noise_fit.PLANE``) inside 1 and 2 of the belief's standard
+    deviations after k looks (nominal 68.3% and 95.4%).
 """
 
 from __future__ import annotations
@@ -31,12 +32,18 @@ from tamp.belief import (
     probabilities_from_weights,
     rotation_std,
 )
-from tamp.domain.noise_fit import HeldOutScene, InsertionJudge
+from tamp.domain.noise_fit import PLANE, HeldOutScene, InsertionJudge
 from tamp.domain.noise_model import NoiseModel, apply
 from tamp.domain.params import Params
 from tamp.domain.shapes import get_shape
 
 BINS = 10
+ECE_TARGET = 0.05
+"""Issue 22's bar for (a) and (b): an expected calibration error of at most this."""
+NOMINAL = {1: 0.6827, 2: 0.9545}
+"""The share of a normal's draws within 1 and 2 standard deviations."""
+COVERAGE_POINTS = 5.0
+"""Issue 22's bar for (c): coverage within this many percentage points of NOMINAL."""
 
 
 @dataclass(frozen=True)
@@ -151,8 +158,8 @@ def _hand_eps(model: NoiseModel | None, shape: str, m: int, params: Params) -> f
 
 
 def coverage(scenes: Sequence[HeldOutScene], model: NoiseModel | None) -> dict[int, float]:
-    """(c): {1: share within 1 sigma, 2: within 2 sigma} of the per-axis errors of the
-    fused table estimates after k = 1..looks looks."""
+    """(c): {1: share within 1 sigma, 2: within 2 sigma} of the per-axis errors in the
+    table plane of the fused table estimates after k = 1..looks looks."""
     inside = {1: 0, 2: 0}
     total = 0
     for sc in scenes:
@@ -162,7 +169,7 @@ def coverage(scenes: Sequence[HeldOutScene], model: NoiseModel | None) -> dict[i
                 continue
             for k in range(1, len(e) + 1):
                 sigma = math.sqrt(position_variance(k, params))
-                fused = np.abs(e[:k].mean(axis=0))
+                fused = np.abs(e[:k].mean(axis=0)[PLANE])
                 for n in (1, 2):
                     inside[n] += int((fused <= n * sigma).sum())
                 total += len(fused)
@@ -228,6 +235,18 @@ class Verdict:
             cover(d["position_coverage"]),
             cover(d["rotation_coverage"]),
         )
+
+
+def targets(v: Verdict) -> dict[str, bool]:
+    """Which of issue 22's bars a belief's figures meet: (a) and (b) ECE at most
+    ``ECE_TARGET``, (c) position coverage at 1 and 2 sigma within ``COVERAGE_POINTS``."""
+    near = {n: abs(100 * (v.position[n] - NOMINAL[n])) <= COVERAGE_POINTS for n in (1, 2)}
+    return {
+        "a": v.match.ece() <= ECE_TARGET,
+        "b": v.insertion.ece() <= ECE_TARGET,
+        "c1": near[1],
+        "c2": near[2],
+    }
 
 
 def verdict(

@@ -5,7 +5,11 @@ Both worlds' calibrations (``tamp calibrate``) measure the same things and fit t
 * ``split_errors``: repeated looks at still scenes. The random part is the pooled
   within-scene standard deviation per axis; the floor is what stays: the RMS per axis of
   the scene means, less the random part's share of it (var(mean) = floor^2 + random^2 / n),
-  and none where that is within three standard errors of none.
+  and none where that is within three standard errors of none. Positions are fitted in the
+  table plane (``PLANE``, x and y): the grasp's and the cavity's tolerances apply there,
+  and a piece rests on the table, whose height the depth image fixes far better (the
+  rendered Kinect: 0.05 mm against 0.6 mm in the plane), so pooling the height in would
+  make the belief too sure of the plane.
 * ``pair_stats`` and ``fit_similarity``: the similarity rows per true shape, and the
   likelihood the exact match posterior uses (means by least squares on the outline
   similarities, the std that gives the true shapes the most posterior probability).
@@ -38,6 +42,8 @@ InsertionJudge = Callable[[str, float, float, float], bool]
 """(shape, x error m, y error m, rotation error deg) -> the piece goes in."""
 Progress = Callable[[int, int], None]
 """Called with (done, total) as the scenes are measured."""
+PLANE = slice(0, 2)
+"""The position axes a noise model's table and in-hand errors are fitted on: x and y."""
 
 
 @dataclass
@@ -62,11 +68,15 @@ def fit(
     tolerances: dict[str, Tolerance],
     grasp_tolerance_m: float,
 ) -> NoiseModel:
-    """The noise model of the samples."""
-    in_hand = split_errors(samples.in_hand) if samples.in_hand else ErrorModel(0.0, 0.0, 0)
+    """The noise model of the samples (positions in the table plane, ``PLANE``)."""
+    in_hand = (
+        split_errors([np.asarray(e)[:, PLANE] for e in samples.in_hand])
+        if samples.in_hand
+        else ErrorModel(0.0, 0.0, 0)
+    )
     return NoiseModel(
         made_by=made_by,
-        table=split_errors(samples.table),
+        table=split_errors([np.asarray(e)[:, PLANE] for e in samples.table]),
         show=split_errors(samples.show),
         in_hand=in_hand,
         grasp_tolerance_m=grasp_tolerance_m,

@@ -47,3 +47,20 @@ def test_similarity_fit_recovers_the_synthetic_model() -> None:
     fit = fit_similarity(samples)
     assert fit.gap == pytest.approx(0.0, abs=0.03) and fit.slope == pytest.approx(1.0, abs=0.1)
     assert 0.9 < fit.true_mean <= 1.0 and 0.02 < fit.sigma < 0.1
+
+
+def test_positions_are_fitted_in_the_table_plane() -> None:
+    """A height the table fixes does not make the belief surer of x and y."""
+    from tamp.domain.noise_fit import Samples, fit
+    from tamp.domain.noise_model import Provenance, Tolerance
+    from tamp.domain.shapes import SHAPE_IDS
+
+    rng = np.random.default_rng(2)
+    errors = 0.001 * rng.normal(size=(200, 4, 3)) + 0.002 * rng.normal(size=(200, 1, 3))
+    errors[:, :, 2] = 0.0
+    samples = Samples(table=list(errors), show=list(rng.normal(size=(50, 4))))
+    samples.rows["table"].append(("cross", {"cross": 0.9, "circular_sector": 0.7}))
+    tol = {s: Tolerance(0.001, 1.0) for s in SHAPE_IDS}
+    model = fit(samples, Provenance("test", (0,), "0", "abstract", "default"), tol, 0.005)
+    assert model.table.random == pytest.approx(0.001, rel=0.05)
+    assert model.table.floor == pytest.approx(0.002, rel=0.1)
