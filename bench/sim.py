@@ -33,9 +33,9 @@ from tamp.sim import station as st
 from tamp.sim.browser import chromium, screenshot
 from tamp.sim.controllers import BANDWIDTH, MIN_STIFFNESS, Control
 from tamp.sim.models import offline_environment
+from tamp.sim.physics_benchmark import PickerIK, PickTrial, joint_move, pick_and_carry
 from tamp.sim.recording import start_meshcat
 from tamp.sim.scenario import CameraParams, PiecePose, Scenario, ScenarioError, default_scenario
-from tamp.sim.scripted import PickerIK, PickTrial, joint_move, pick_and_carry
 from tamp.sim.simulation import SimConfig, SimStation
 
 MOVE = np.array([0.5, 0.3, -0.3, -0.4, 0.5, 0.5, 0.8])

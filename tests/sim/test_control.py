@@ -20,8 +20,8 @@ from tamp.sim.controllers import (
     Reference,
     arm_gains,
 )
+from tamp.sim.physics_benchmark import joint_move
 from tamp.sim.scenario import CameraParams, default_scenario
-from tamp.sim.scripted import joint_move
 from tamp.sim.simulation import SimConfig, SimStation
 
 MOVE = np.array([0.4, 0.3, -0.3, -0.4, 0.5, 0.5, 0.8])

@@ -18,8 +18,7 @@ from tamp.domain.scene import TABLE_TOP_Z
 from tamp.domain.shapes import PIECE_HEIGHT, SHAPE_IDS
 from tamp.errors import TampError
 from tamp.sim import station as st
-from tamp.sim.scenario import CameraParams, PiecePose, Scenario, default_scenario
-from tamp.sim.scripted import (
+from tamp.sim.physics_benchmark import (
     GRASP_Z,
     HELD_TOLERANCE,
     PickerIK,
@@ -28,6 +27,7 @@ from tamp.sim.scripted import (
     pick_and_carry,
     top_down,
 )
+from tamp.sim.scenario import CameraParams, PiecePose, Scenario, default_scenario
 from tamp.sim.simulation import PARK_DEPTH, SimStation
 
 REST_Z = TABLE_TOP_Z + PIECE_HEIGHT / 2

@@ -22,8 +22,8 @@ from tamp.sim.insertion import (
     tolerances,
 )
 from tamp.sim.models import MODELS_DIR
+from tamp.sim.physics_benchmark import PickerIK, joint_move
 from tamp.sim.scenario import CameraParams, default_scenario
-from tamp.sim.scripted import PickerIK, joint_move
 from tamp.sim.simulation import PARK_DEPTH, SimStation
 
 H = 0.015  # half a piece's height
@@ -111,7 +111,7 @@ def test_readme_lists_the_tolerances() -> None:
 def _carry_to_cavity(sim: SimStation, ik: PickerIK, label: str, turn_deg: float) -> None:
     """Pick ``label``, present its cavity and bring the piece to it (bottom face 5 mm out),
     turned by ``turn_deg`` about the cavity normal."""
-    from tamp.sim.scripted import GRASP_Z, grasp_yaw, top_down
+    from tamp.sim.physics_benchmark import GRASP_Z, grasp_yaw, top_down
 
     shape = sim.truth.shape_of(label)
     X = sim.truth.piece_pose(label)

@@ -14,9 +14,9 @@ import pytest
 
 from tamp.sim import station as st
 from tamp.sim.browser import chromium, dump_dom, scene_tree, screenshot
+from tamp.sim.physics_benchmark import joint_move
 from tamp.sim.recording import external_urls, self_contained, start_meshcat
 from tamp.sim.scenario import CameraParams, default_scenario
-from tamp.sim.scripted import joint_move
 from tamp.sim.simulation import SimStation
 
 ARMS = ("picker", "catcher")

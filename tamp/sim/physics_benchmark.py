@@ -1,8 +1,9 @@
-"""Scripted picks for the simulator's own tests and benchmark: top-down grasp postures by
-Drake's InverseKinematics and straight joint-space moves. They grasp where the simulator's
-truth (``SimStation.truth``) puts the piece: scaffolding to exercise the physics, never
-used by the Drake world. No collision avoidance and no
-retiming: an episode's motions come from ``tamp.motion``; these only exercise the physics.
+"""The physics benchmark's scripted picks (bench/results/sim.md) and the simulator's own
+tests: top-down grasp postures by Drake's InverseKinematics and straight joint-space moves.
+This is the experimenter's code, not the robot's: it grasps where the simulator's truth
+(``SimStation.truth``) puts the piece, to measure the grasp physics (slip, hold, timings)
+apart from perception and planning, and nothing in the Drake world imports it. No
+collision avoidance and no retiming: an episode's motions come from ``tamp.motion``.
 
 A top-down grasp puts the TCP (0.115 beyond the tool plate) at the piece's centroid, its z
 axis (the approach) along -z of the world and its y axis (the fingers' travel) across the
