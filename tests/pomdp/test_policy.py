@@ -16,7 +16,7 @@ from tamp.errors import TampError, UnsupportedError
 from tamp.executive.events import PlanEvent, ReplanEvent
 from tamp.executive.loop import ExecutiveConfig, run_episode
 from tamp.planners.pomdp.config import DecisionBudget, ModelFaults, PomcpConfig
-from tamp.planners.pomdp.model import Context, block_probabilities
+from tamp.planners.pomdp.model import Context, Macro, block_probabilities, root_state
 from tamp.planners.pomdp.particles import identity_belief
 from tamp.planners.pomdp.policy import decide, particles
 from tamp.planners.registry import get_planner
@@ -144,3 +144,28 @@ def test_an_episode_with_faults_finishes_and_logs_every_decision() -> None:
     assert s.actions <= sum(len(e.actions) for e in decisions)  # surprises cut macros
     again = run_episode(AbstractWorld(inst, 11, faults), config).summary
     assert again.executed_cost == s.executed_cost and again.actions == s.actions
+
+
+def test_an_answer_naming_a_shape_committed_to_another_blob_is_ignored() -> None:
+    # A commitment can outlive its failed insertion (the Drake world's pose misses and drops
+    # leave one); a simulated wrong answer naming its shape for another blob of the colour is
+    # ignored, as the executive ignores it, instead of committing two blobs to one shape.
+    belief = _held_and_shown(1)
+    ctx = Context(belief, PomcpConfig(faults=ModelFaults(wrong_answer_rate=1.0)), 1)
+    truth = identity_belief(belief).sample(ctx.np_rng, belief.planning_instance.n)
+    s = root_state(belief, ctx, truth, False)
+    d = s.holding
+    block = ctx.blocks[ctx.block_of[d]]
+    other = next(b for b in block.blobs if b != d)
+    j = truth[other]  # committed rightly, its insertion missed on pose
+    s = s.evolve(committed=frozenset({(other, j)}), confirmed=frozenset({(other, j)}))
+    answers = set()
+    for _ in range(50):
+        after, obs, _ = ctx.step(s, Macro("ask", d))
+        answers.add(obs.value[1])
+        if obs.value[1] == j:
+            assert after.committed == s.committed
+        ctx.view(after, d)  # P(M) of the block is defined
+    assert j in answers
+    with pytest.raises(ValueError, match="not a matching"):
+        block_probabilities(((1.0, 0.5), (0.5, 1.0)), ((0, 0), (1, 0)), 4.0)

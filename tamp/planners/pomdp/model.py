@@ -155,6 +155,8 @@ def block_probabilities(
         P[i][j] = 1.0
     rows = [i for i in range(n) if all(i != a for a, _ in committed)]
     cols = [j for j in range(n) if all(j != b for _, b in committed)]
+    if len(rows) != len(cols):
+        raise ValueError("the commitments are not a matching")
     A = [[S[i][j] ** p for j in cols] for i in rows]
     r = len(rows)
     if r == 1:
@@ -423,7 +425,10 @@ class Context:
             if wrong:
                 answer = wrong[self.rng.randrange(len(wrong))]
         after = s.evolve(picker=1)
-        if (d, answer) not in s.excluded:  # the executive ignores an answer failures disproved
+        # The executive ignores an answer that failures disproved, or that names a shape
+        # committed to another blob (no consistent instance is left: tamp.executive.loop).
+        taken = any(j == answer and b != d for b, j in s.committed)
+        if (d, answer) not in s.excluded and not taken:
             pair = frozenset({(d, answer)})
             after = after.evolve(committed=s.committed | pair, confirmed=s.confirmed | pair)
         return after, Obs(("answer", answer)), -cost
