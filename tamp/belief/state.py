@@ -357,8 +357,10 @@ class BeliefState:
 
     def apply(self, action: Action, outcome: Outcome) -> BeliefState:
         """The belief after ``action`` had ``outcome``."""
-        if outcome.dropped:  # whatever the action, the hand is empty and the picker at neutral
-            return replace(self, holding=None, picker=NEUTRAL, m=0, rotation_obs=())
+        if outcome.dropped:  # whatever the action, the hand is empty and both arms neutral
+            return replace(
+                self, holding=None, picker=NEUTRAL, catcher=NEUTRAL, m=0, rotation_obs=()
+            )
         match action:
             case AssumePose(robot=Robot.PICKER, pose=pose):
                 return replace(self, picker=pose)

@@ -24,7 +24,7 @@ class Outcome:
     the user's reply to receive_feedback. ``pose_error``: a failed insert met its
     cavity off pose (the shape was right; the position or rotation was not). ``dropped``:
     the held piece is no longer in the hand (the fingers felt it go); it lies on the table
-    again and the picker is back at neutral, where the world went to look for it.
+    again and both arms are back at neutral, where the world went to look for it.
 
     Diagnostics, which only a world can know because only it holds the truth, and which
     the executive counts but never acts on: ``wrong_answer``, the user named a shape other

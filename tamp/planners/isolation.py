@@ -154,4 +154,3 @@ def main() -> int:
     answer.write(json.dumps(result.to_json()))
     answer.close()
     return 0
-

@@ -163,7 +163,7 @@ def test_a_dropped_piece_empties_the_hand_whatever_the_action() -> None:
     held = replace(BeliefState.from_instance(inst), holding="d1", picker=SHOW, m=2)
     for action in (ShowBlob("d1"), Insert("d1", inst.shapes[0].id)):
         after = held.apply(action, Outcome(False, dropped=True))
-        assert after.holding is None and after.picker == NEUTRAL and after.m == 0
+        assert after.holding is None and after.picker == after.catcher == NEUTRAL and after.m == 0
         assert after.on_table("d1") and after.excluded == ()  # nothing learnt of its shape
         assert "hand holds" in str(replace(held, picker=NEUTRAL).check(Pick("d1")))
         assert "hand holds" not in str(after.check(Pick("d1")))  # the next plan picks it again
@@ -171,7 +171,7 @@ def test_a_dropped_piece_empties_the_hand_whatever_the_action() -> None:
 
 def test_asking_is_forced_only_by_the_shapes_still_open_to_the_blob() -> None:
     inst = generate(2, 2, colours=["blue"])
-    a, b = (s.id for s in inst.shapes)
+    a = inst.shapes[0].id
     belief = BeliefState.from_instance(inst)
     b_min = inst.params.b_min
     rows = ((b_min + 0.3, b_min - 0.1), (b_min + 0.3, b_min - 0.1))

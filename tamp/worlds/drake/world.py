@@ -488,14 +488,21 @@ class DrakeWorld:
 
     def _relocate(self, blob: str) -> None:
         """After a miss, a slip or a drop: find the blob again (it may have been knocked or
-        dropped), so the next pick aims where it lies now. The picker first goes back to
-        neutral: over the table it hides the piece from the camera. The executive's belief
-        is not told."""
+        dropped), so the next pick aims where it lies now. Both arms first go back to
+        neutral: the picker over the table and the presented ball hide pieces from the camera
+        (a piece dropped at the cavity lands under the ball). The executive's belief is told
+        only of a drop (``Outcome.dropped``: both arms neutral)."""
         self._move(Arm.PICKER, Target.neutral())
+        if self._catcher_away():
+            self._move(Arm.CATCHER, Target.neutral())
         view = self._look()
         found = assign(view.blobs, dict(self._blobs))
         if blob in found:
             self._blobs[blob].restart(found[blob])
+
+    def _catcher_away(self) -> bool:
+        q = self.sim.arm_positions(st.CATCHER)
+        return float(np.max(np.abs(q - np.asarray(st.NEUTRAL_CATCHER)))) > 1e-2
 
     def _pinhole(self) -> PinholeCamera:
         station = self.sim.station
