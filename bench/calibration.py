@@ -68,6 +68,26 @@ def summary_rows(name: str, v: dict[str, Verdict]) -> list[str]:
     return out
 
 
+HARD_MISSES = [
+    "**Why the harder sensor misses** (diagnosed on the calibration samples; a Gaussian "
+    "belief cannot represent them, so they remain): (a) the likelihood's means are pooled "
+    "over shapes (own template, gap, slope), while under the hard profile a shape's own "
+    "template need not score highest: in the table view a cross scores 0.73 on its own "
+    "template and 0.88 on the circular sector's, a pentagon 0.87 on its own and 0.91 on the "
+    "trapezoid's (the file's similarity.rows); a likelihood with per-pair, per-view means "
+    "(which the file already records) would fix it, but the belief's parameters carry four "
+    "numbers. (b) the close-up errors are heavy-tailed: one 145-degree flip among 40 "
+    "calibration scenes makes the Gaussian rotation floor 23.7 degrees, where the other 39 "
+    "lie within 28 (most within 5), so the belief predicts far too few insertions in; no "
+    "single floor from 2.3 to 23.7 degrees brings (b) under 0.17 on the held-out scenes. "
+    "(c) the table errors' tails are heavy too (kurtosis 5.7 in the plane; per-scene light "
+    "scales them), so a variance-matched normal holds too many of them inside 1 sigma. The "
+    "hard profile's 3.8 mm table floor also leaves eps_xyz above eps_max at the grasp's 5 mm "
+    "however many looks (k_min none): the planner refuses it (`tamp generate --noise-model "
+    "drake-hard.json` exits 2 naming params.sigma_floor).",
+]
+
+
 def target_rows(verdicts: dict[str, dict[str, Verdict]]) -> list[str]:
     """Issue 22's bars, met or missed, per target and belief."""
     lines = [
@@ -203,6 +223,7 @@ def markdown(result: dict[str, Any]) -> str:
         "ignore.",
         "",
     ]
+    lines += [*HARD_MISSES, ""] if "drake-hard" in verdicts else []
     for t in verdicts:
         lines += [f"![{t}](calibration-{t}.png)", ""]
     for world, what in (("drake", "10 Drake episodes"), ("abstract", "abstract episodes")):
