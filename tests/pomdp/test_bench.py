@@ -3,9 +3,14 @@
 from __future__ import annotations
 
 import json
+import statistics
 from pathlib import Path
+from typing import Any
 
-from tamp.bench.pomdp import decision_timings, quantile
+import pytest
+
+from tamp.bench.episodes import run_spec
+from tamp.bench.pomdp import POLICY, REPLANNERS, comparison_specs, decision_timings, quantile
 from tamp.planners.pomdp.config import DecisionBudget
 
 RESULTS = Path(__file__).resolve().parents[2] / "bench" / "results"
@@ -25,3 +30,47 @@ def test_the_decision_benchmark_reruns_its_first_episode() -> None:
     report = (RESULTS / "pomdp-decisions.md").read_text()
     every = [d["wall_time_s"] for d in data["decisions"]]
     assert f"| every decision | {len(every)} | {quantile(every, 0.5):.3f} |" in report
+
+
+# ----------------------------------------------------------------------------- the comparison
+
+DECIDED = ("success", "questions", "table_observations", "shows", "replans", "plans", "actions",
+           "grasp_failures", "insert_failures", "wrong_answers", "forced_failures")  # fmt: skip
+
+
+def _comparison() -> list[dict[str, Any]]:
+    lines = (RESULTS / "pomdp.jsonl").read_text().splitlines()
+    return [r for r in map(json.loads, lines) if r["experiment"] == "comparison"]
+
+
+def _table_row(text: str, planner: str) -> list[str]:
+    """The cells of ``planner``'s row in the report's first table."""
+    for line in text.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if line.startswith("|") and cells[0] == planner:
+            return cells
+    raise AssertionError(f"no row {planner}")
+
+
+def test_the_comparison_table_is_the_committed_episodes_aggregate() -> None:
+    rows = _comparison()
+    report = (RESULTS / "pomdp.md").read_text()
+    for planner in (POLICY, *REPLANNERS):
+        mine = [r["summary"] for r in rows if r["planner"] == planner]
+        ok = [s for s in mine if s["success"]]
+        cells = _table_row(report, planner)
+        assert cells[1] == f"{len(ok)}/{len(mine)}"
+        assert cells[2].startswith(f"{statistics.fmean(s['executed_cost'] for s in ok):.2f} ± ")
+        assert cells[3] == f"{statistics.fmean(s['questions'] for s in mine):.2f}"
+
+
+def test_the_comparison_reruns_its_first_seed_per_planner() -> None:
+    rows = _comparison()
+    (sims,) = {r["simulations"] for r in rows if r["planner"] == POLICY}
+    for spec in comparison_specs(1, simulations=sims):
+        committed = next(
+            r["summary"] for r in rows if r["planner"] == spec.planner and r["seed"] == 0
+        )
+        fresh = run_spec(spec).summary
+        assert {k: getattr(fresh, k) for k in DECIDED} == {k: committed[k] for k in DECIDED}
+        assert fresh.executed_cost == pytest.approx(committed["executed_cost"], abs=1e-6)
