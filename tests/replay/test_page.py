@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -15,7 +16,7 @@ from tamp.executive.loop import ExecutiveConfig, run_episode
 from tamp.replay.check import check_moments, open_time, pick_moments
 from tamp.replay.model import build_model, read_log
 from tamp.replay.page import BEGIN, END, compose, strip_panel
-from tamp.sim.browser import chromium
+from tamp.sim.browser import Browser, chromium
 from tamp.worlds.abstract import AbstractWorld, FaultConfig
 
 needs_chromium = pytest.mark.skipif(
@@ -86,6 +87,25 @@ def test_a_drake_episode_page_moves_meshcat_to_each_moment(tmp_path: Path) -> No
         assert c.ok, (c.moment, c.problems)
     insertion = next(c for c in checks if c.moment.label == "insertion")
     assert insertion.shown["meshcat_time"] > 5  # the arms are well into the episode
+    _meshcat_leads(record, model)
     rebuilt = tmp_path / "again.html"  # tamp replay rebuilds the page from itself
     assert main(["replay", str(log), "--scene", str(record), "-o", str(rebuilt)]) == 0
     assert strip_panel(rebuilt.read_text()) == strip_panel(html)
+
+
+def _meshcat_leads(page: Path, model: dict[str, Any]) -> None:
+    """Meshcat's own time slider and play button move the panel: scrubbed to the middle of
+    the longest action, the panel shows that action; played, the panel's clock runs."""
+    longest = max(model["actions"], key=lambda a: a["s1"] - a["s0"])
+    sim = (longest["s0"] + longest["s1"]) / 2
+    panel = "document.getElementById('tamp-panel')"
+    with Browser() as browser:
+        browser.open(page, "step=1")
+        browser.wait_for(f"!!{panel} && {panel}.dataset.meshcatTime !== undefined", 120)
+        browser.evaluate(f"viewer.animator.time = {sim}; viewer.animator.seek({sim}); 0")
+        browser.wait_for(f"{panel}.dataset.step === '{longest['step']}'", 10)
+        assert browser.evaluate(f"{panel}.dataset.running") == longest["action"]
+        before = float(browser.evaluate(f"{panel}.dataset.displayTime"))
+        browser.evaluate("viewer.animator.play(); 0")
+        browser.wait_for(f"Number({panel}.dataset.displayTime) > {before + 0.2}", 10)
+        browser.evaluate("viewer.animator.pause(); 0")
