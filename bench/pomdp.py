@@ -25,7 +25,7 @@ from collections.abc import Sequence
 from dataclasses import asdict
 from pathlib import Path
 
-from tamp.bench.episodes import EpisodeRecord, run_episodes
+from tamp.bench.episodes import EPISODES_FILE, EpisodeRecord, EpisodeSpec, run_episodes
 from tamp.bench.machine import machine_line
 from tamp.bench.pomdp import (
     ANYTIME_SIMULATIONS,
@@ -88,6 +88,10 @@ def parse(argv: Sequence[str] | None = None) -> argparse.Namespace:
     )
     p.add_argument("--jobs", type=int, default=2, help="episodes at once (default 2)")
     p.add_argument("--resume", action="store_true", help="go on with the run logs")
+    p.add_argument(
+        "--report-only", action="store_true",
+        help="run nothing: write the report from the episodes the run logs hold",
+    )  # fmt: skip
     p.add_argument(
         "--runs",
         type=Path,
@@ -200,22 +204,32 @@ def drake_section(
 ) -> list[str]:
     if not records:
         return []
-    ran = ", ".join(
-        f"{p} {sum(r.spec.planner == p for r in records)}" for p in dict.fromkeys(
-            r.spec.planner for r in records)
-    )  # fmt: skip
-    others = [p for p in ("tamp-htn", "fast-downward") if any(r.spec.planner == p for r in records)]
+    planners = list(dict.fromkeys(r.spec.planner for r in records))
+    ran = "; ".join(
+        f"{p} seeds {', '.join(str(r.spec.seed) for r in records if r.spec.planner == p)}"
+        for p in planners
+    )
+    others = [p for p in ("tamp-htn", "fast-downward") if p in planners]
+    per_episode = [
+        (r.spec.planner, str(r.spec.seed), "yes" if r.summary.success else "no",
+         r.summary.failure.splitlines()[0][:90] if r.summary.failure else "",
+         str(r.summary.grasp_failures), str(r.summary.replans), f"{r.summary.wall_time_s:.0f}")
+        for r in sorted(records, key=lambda r: (planners.index(r.spec.planner), r.spec.seed))
+    ]  # fmt: skip
+    header = ("planner", "seed", "ok", "failure", "grasp failures", "replans", "wall s")
     return [
-        f"## Drake world: {args.drake_episodes} seeded ten-piece episodes",
+        f"## Drake world: seeded ten-piece episodes (seeds 0..{args.drake_episodes - 1} asked)",
         "",
-        "The default scene laid out by seeds 0.., as bench/drake_world.py runs tamp-htn; no "
-        "wrong answers, grasps and insertions fail by physics. Episodes per planner: "
-        f"{ran} (tamp-htn's {reference} from {args.drake_reference.relative_to(ROOT)}). "
+        "The default scene laid out by each seed, as bench/drake_world.py runs tamp-htn; no "
+        "wrong answers, grasps and insertions fail by physics. Episodes run: "
+        f"{ran} (tamp-htn's {reference} read from {args.drake_reference.relative_to(ROOT)}). "
         f"pomcp: {args.simulations} simulations per decision, forced failures off.",
         "",
         *table(compare(records)),
         "",
         pairs_line(records, others) if others else "",
+        "",
+        *markdown_table(header, per_episode),
         "",
     ]
 
@@ -229,57 +243,61 @@ def summaries(records: Sequence[EpisodeRecord]) -> str:
     return "".join(json.dumps(s) + "\n" for s in lines)
 
 
+def episodes(
+    specs: Sequence[EpisodeSpec], folder: Path, args: argparse.Namespace
+) -> tuple[list[EpisodeRecord], int, float]:
+    """The records of ``specs`` (run where the log lacks them, unless --report-only), how
+    many could not run, and the wall time the log's calls took."""
+    if args.report_only:
+        manifest = folder / "evaluation.json"
+        wall = json.loads(manifest.read_text())["wall_time_s"] if manifest.exists() else 0.0
+        return records_in(folder / EPISODES_FILE, specs), 0, float(wall)
+    run = run_episodes(specs, folder, args.jobs, resume=args.resume, force=not args.resume)
+    return list(run.records), len(run.lost), run.total_wall_time_s
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     args = parse(argv)
     start = time.perf_counter()
-    force = not args.resume
     specs = comparison_specs(args.episodes, simulations=args.simulations)
-    comparison = run_episodes(
-        specs, args.runs / "comparison", args.jobs, resume=args.resume, force=force
-    )
+    comparison, lost, total = episodes(specs, args.runs / "comparison", args)
     budgets = tuple(int(b) for b in args.budgets.split(","))
     any_specs = anytime_specs(args.anytime_episodes, simulations=budgets)
-    anytime = run_episodes(
-        any_specs, args.runs / "anytime", args.jobs, resume=args.resume, force=force
-    )
-    runs = [comparison, anytime]
+    anytime, lost2, total2 = episodes(any_specs, args.runs / "anytime", args)
     reference = records_in(args.drake_reference, drake_reference_specs(args.drake_episodes))
+    drake: list[EpisodeRecord] = []
+    lost3, total3 = 0, 0.0
     if args.drake_episodes > 0:
         planners = args.drake_planners.split(",")
         d_specs = drake_specs(args.drake_episodes, planners, simulations=args.simulations)
-        runs.append(
-            run_episodes(d_specs, args.drake_runs, args.jobs, resume=args.resume, force=force)
-        )
-    drake = [r for run in runs[2:] for r in run.records]
-    lost = [x for run in runs for x in run.lost]
+        drake, lost3, total3 = episodes(d_specs, args.drake_runs, args)
     wall = time.perf_counter() - start
-    total = sum(run.total_wall_time_s for run in runs)
+    skip = ("--resume", "--report-only")
     command = "bench/pomdp.py " + " ".join(
-        shlex.quote(a) for a in (argv or sys.argv[1:]) if a != "--resume"
+        shlex.quote(a) for a in (argv or sys.argv[1:]) if a not in skip
     )
     out = args.output
     lines = [
         "# The online POMDP policy against replanning",
         "",
-        f"`.venv/bin/python {command.strip()}`: {total:.0f} s of wall time over the calls "
-        f"that ran its episodes. Machine: {machine_line()}.",
+        f"`.venv/bin/python {command.strip()}`: {total + total2 + total3:.0f} s of wall time "
+        f"over the calls that ran its episodes. Machine: {machine_line()}.",
         "",
-        *abstract_section(args, comparison.records),
-        *anytime_section(args, anytime.records, comparison.records),
+        *abstract_section(args, comparison),
+        *anytime_section(args, anytime, comparison),
         *drake_section(args, [*reference, *drake], len(reference)),
     ]  # fmt: skip
     if args.reading.exists():
         lines += args.reading.read_text().splitlines()
-    rows = compare(comparison.records)
+    rows = compare(comparison)
     plot_comparison(rows, out.with_name("pomdp.png"))
-    gaps = anytime_gaps(anytime.records, comparison.records, "tamp-htn")
-    points = anytime_points(anytime.records)
-    plot_anytime(points, gaps, "tamp-htn", out.with_name("pomdp-anytime.png"))
-    all_records = [*comparison.records, *anytime.records, *reference, *drake]
+    gaps = anytime_gaps(anytime, comparison, "tamp-htn")
+    plot_anytime(anytime_points(anytime), gaps, "tamp-htn", out.with_name("pomdp-anytime.png"))
+    all_records = [*comparison, *anytime, *reference, *drake]
     out.with_suffix(".jsonl").write_text(summaries(all_records))
     write_markdown(out, lines)
     print(f"wrote {out} ({len(all_records)} episodes, {wall:.0f} s)")
-    return 1 if lost else 0
+    return 1 if lost + lost2 + lost3 else 0
 
 
 if __name__ == "__main__":
