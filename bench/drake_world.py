@@ -61,7 +61,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         for seed in range(args.seed, args.seed + args.episodes)
     ]
     run = run_episodes(specs, outdir, args.jobs, resume=args.resume, force=not args.resume)
-    command = "python bench/drake_world.py " + " ".join(shlex.quote(a) for a in sys.argv[1:])
+    # --resume only continues the run log, so the command that regenerates the report omits it.
+    kept = [a for a in sys.argv[1:] if a != "--resume"]
+    command = "python bench/drake_world.py " + " ".join(shlex.quote(a) for a in kept)
     title = "Drake world: seeded episodes" + (
         f", pushes of up to {args.disturbance:g} mm" if args.disturbance > 0 else ""
     )

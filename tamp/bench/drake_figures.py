@@ -50,4 +50,5 @@ def drake_figures(
         "steps": sim.steps,
         "stats": {k: round(v, 3) for k, v in world.stats.as_dict().items()},
         "insertions": insertions,
+        "losses": list(world.metrics.losses),
     }

@@ -173,6 +173,18 @@ def report_lines(
     ]
     failed = [r for r in records if not r.summary.success]
     lines += [f"- seed {r.spec.seed}: {r.summary.failure}" for r in failed] or ["- none"]
+    lines += [
+        "",
+        "Where the pieces the robot dropped or gave up truly lay (the simulator's truth, "
+        "which no decision reads):",
+        "",
+    ]
+    lines += [
+        f"- seed {r.spec.seed}: {loss['blob']} ({loss['true_shape'] or 'unknown'}) "
+        f"{loss['event']}, {loss['where']}"
+        for r in records
+        for loss in _world(r).get("losses", [])
+    ] or ["- none"]
     wrong = [i for i in attempts if i["sensed_in"] != i["true_in"]]
     lines += [
         "",

@@ -24,7 +24,10 @@ class Outcome:
     the user's reply to receive_feedback. ``pose_error``: a failed insert met its
     cavity off pose (the shape was right; the position or rotation was not). ``dropped``:
     the held piece is no longer in the hand (the fingers felt it go); it lies on the table
-    again and both arms are back at neutral, where the world went to look for it.
+    again and both arms are back at neutral, where the world went to look for it. ``lost``:
+    the robot looked for the blob after a miss or a drop and could not find a piece it can
+    grasp (not in sight, or grasps keep closing on nothing where it lies): the kit cannot be
+    finished, and the episode ends with the message as its failure.
 
     Diagnostics, which only a world can know because only it holds the truth, and which
     the executive counts but never acts on: ``wrong_answer``, the user named a shape other
@@ -40,5 +43,6 @@ class Outcome:
     message: str = ""
     pose_error: bool = False
     dropped: bool = False
+    lost: bool = False
     wrong_answer: bool = False
     rotation_miss: bool = False

@@ -5,7 +5,7 @@ belief, execute it in the world, update the belief, and compare the outcome with
 the plan assumed (the grasp held, the user confirmed the guessed shape, the piece
 fitted). Any failed precondition or surprise ends the plan and the executive replans
 from the belief it now has, until every piece is inserted or the replanning budget
-is spent.
+is spent, or the world reports a piece lost (``Outcome.lost``: no replan can finish the kit).
 
 Beyond the domain's preconditions, forced failures (end of thesis 4.3.4; the rule is
 in docs/domain-rules.md), chosen by ``ExecutiveConfig.forced_failures``:
@@ -143,6 +143,8 @@ class _Tally:
     plans: int = 0
     replans: int = 0
     first_cost: float | None = None
+    lost: str = ""
+    """Why the episode cannot go on: a piece the world could not find again."""
 
 
 def run_episode(
@@ -211,6 +213,8 @@ def _plan_and_replan(
 ) -> tuple[BeliefState, str]:
     """Algorithms 2 and 3: plan, execute until a surprise, replan; the failure, or ""."""
     while not belief.done:
+        if t.lost:
+            return belief, t.lost
         if t.plans > cfg.max_replans:
             return belief, f"replanning budget of {cfg.max_replans} spent"
         problem = belief.to_instance()
@@ -248,6 +252,8 @@ def _act_online(
 
     limit = max_decisions(belief.base.n)
     while not belief.done:
+        if t.lost:
+            return belief, t.lost
         if t.replans > cfg.max_replans:
             return belief, f"replanning budget of {cfg.max_replans} spent"
         if t.plans >= limit:
@@ -332,6 +338,9 @@ def _execute_plan(
                 )
         t.events.append(belief_event(t.steps, after, world, t.events))  # for the replay
         belief = after
+        if outcome.lost:  # no replan can finish the kit without the piece
+            t.lost = f"{action}: {outcome.message}"
+            return belief, replan
         if replan is not None:
             return belief, replan
     if belief.done:

@@ -15,7 +15,7 @@ pieces beneath the insertion point.
 from __future__ import annotations
 
 import sys
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 
 from tamp.sim.poses import PRESENT_CAVITY, Joints
 
@@ -29,7 +29,7 @@ def present_pose() -> tuple[Joints, Joints]:
 
     library = MotionPlanner().library
 
-    def rounded(q: Sequence[float]) -> Joints:
+    def rounded(q: Iterable[float]) -> Joints:
         return tuple(round(float(v), 6) for v in q)
 
     return rounded(library.pre_insert[0]), rounded(library.cavity[PRESENT_CAVITY])

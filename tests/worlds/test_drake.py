@@ -9,7 +9,7 @@ import pytest
 from pydrake.math import RigidTransform
 
 from tamp.domain.actions import Action
-from tamp.domain.scene import TABLE_TOP_Z
+from tamp.domain.scene import TABLE_TOP_Z, TABLE_X
 from tamp.domain.shapes import PIECE_HEIGHT
 from tamp.executive.events import ReplanEvent, ReplanReason
 from tamp.executive.loop import ExecutiveConfig, run_episode
@@ -54,7 +54,7 @@ def test_a_dropped_piece_is_replanned_and_still_inserted() -> None:
             assert label is not None
             X = truth.piece_pose(label)
             p = X.translation()
-            world.sim.open_gripper()
+            # Out of the fingers (still commanded closed: they close on nothing) onto the table.
             truth.set_piece_pose(
                 label,
                 RigidTransform([p[0] - 0.03, p[1] + 0.02, TABLE_TOP_Z + PIECE_HEIGHT / 2 + 0.002]),
@@ -69,6 +69,27 @@ def test_a_dropped_piece_is_replanned_and_still_inserted() -> None:
     assert ReplanReason.GRASP_FAILED in reasons
     assert episode.summary.success and episode.summary.grasp_failures == 1
     assert world.stats.slips == 1  # sensed: the fingers closed on after the lift
+
+
+@pytest.mark.slow
+def test_a_piece_knocked_off_the_table_ends_the_episode_as_lost() -> None:
+    def knock_off(world: DrakeWorld, action: Action, phase: str) -> None:
+        if phase == "lifted":
+            truth = world.sim.truth
+            label = truth.held_piece()
+            assert label is not None
+            # Out of the closed fingers, which close on nothing: a slip the encoders feel.
+            truth.set_piece_pose(label, RigidTransform([TABLE_X[1] + 0.3, 0.0, TABLE_TOP_Z]))
+            world.sim.advance(0.5)
+
+    with DrakeWorld(DrakeConfig(pieces=1, seed=ONE_PIECE_SEED), fault=knock_off) as world:
+        episode = run_episode(world, HTN)
+    s = episode.summary
+    assert not s.success and "not in sight" in s.failure and s.plans == 1, s.failure
+    assert world.stats.slips == 1 and world.stats.lost == 1
+    assert [(x["event"], x["where"]) for x in world.metrics.losses] == [
+        ("given up", "fallen off the table")
+    ]
 
 
 def test_tamp_run_drake_writes_the_log_and_replay_and_counts_actions_of_the_plan(

@@ -74,6 +74,8 @@ class DrakeStats:
     search_steps: int = 0
     drops: int = 0
     """Pieces the robot lost from the hand (sensed by the finger opening)."""
+    lost: int = 0
+    """Pieces given up: not in sight after a miss or a drop, or missed again and again."""
     disturbances: int = 0
     actions: int = 0
     true_wrong_insertions: int = 0

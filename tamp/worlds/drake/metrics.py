@@ -68,7 +68,10 @@ class Metrics:
         self.disturbances = disturbances
         self.rng = rng
         self.insertions: list[InsertionRecord] = []
+        self.losses: list[dict[str, str]] = []
+        """Every drop and every piece given up: where it truly lies (for the report)."""
         self._label: str | None = None
+        self._labels: dict[str, str] = {}  # blob -> the true piece it was when last held
 
     def before_insert(self, blob: str, cavity: str, X_WC: RigidTransform) -> InsertionRecord:
         label = self.truth.held_piece()
@@ -103,6 +106,34 @@ class Metrics:
             bottom = float(X_CP.translation()[2]) - PIECE_HEIGHT / 2
             record.true_depth_mm = -1000 * bottom
         return record
+
+    def picked(self, blob: str) -> None:
+        """A grasp of ``blob`` held: remember which true piece it is."""
+        label = self.truth.held_piece()
+        if label is not None:
+            self._labels[blob] = label
+
+    def lost(self, blob: str, event: str) -> None:
+        """Record where ``blob``'s piece truly lies after ``event`` (a drop, a give-up)."""
+        label = self._labels.get(blob)
+        if label is None:
+            where = "never held, so not identified"
+        elif label in self.truth.in_ball():
+            where = "inside the ball"
+        else:
+            X = self.truth.piece_pose(label)
+            x, y, z = (float(v) for v in X.translation())
+            tilt = math.degrees(math.acos(max(-1.0, min(1.0, float(X.rotation().matrix()[2, 2])))))
+            if z < TABLE_TOP_Z - PIECE_HEIGHT:
+                where = "fallen off the table"
+            elif abs(z - (TABLE_TOP_Z + PIECE_HEIGHT / 2)) < ON_TABLE:
+                where = f"on the table at ({x:.3f}, {y:.3f}) m, tilted {tilt:.0f} deg"
+            else:
+                where = (
+                    f"{1000 * (z - TABLE_TOP_Z):.0f} mm above the table top at ({x:.3f}, {y:.3f}) m"
+                )
+        shape = self.truth.shape_of(label) if label is not None else ""
+        self.losses.append({"blob": blob, "event": event, "true_shape": shape, "where": where})
 
     def disturb(self) -> bool:
         """Maybe push one piece on the table (``Disturbances``); True if one was pushed."""

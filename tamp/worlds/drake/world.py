@@ -77,6 +77,9 @@ HELD_OPENING = 0.003
 grip of any piece leaves each pad more than 7 mm out)."""
 SLIP_CLOSE = 0.002
 """m: fingers that closed this much further since the grasp have lost their piece."""
+MISSES_BEFORE_LOST = 3
+"""Grasps in a row that close on nothing where the camera sees the blob before the robot gives
+the piece up (it lies where the fingers cannot close on it: on its side, against the ball)."""
 RELEASE_WAIT = 0.3
 """s the picker waits above the cavity after letting go (the piece drops into the ball)."""
 
@@ -125,6 +128,7 @@ class DrakeWorld:
         self._grasp: HeldPiece | None = None  # as planned at the pick
         self._held_blob: str | None = None
         self._grip_opening = 0.0
+        self._misses: dict[str, int] = {}  # grasps in a row that closed on nothing, per blob
         self._shows: list[PerceivedBlob] = []
         self._offsets: list[np.ndarray] = []
         self._instance: Instance | None = None
@@ -255,6 +259,7 @@ class DrakeWorld:
         if closed < HELD_OPENING:
             return self._missed(blob, "the grasp missed: the fingers closed on nothing")
         self._take(blob, grasp.grasp, closed)
+        self.metrics.picked(blob)
         try:
             self._move(Arm.PICKER, Target.lift())
         except MotionError:
@@ -267,6 +272,7 @@ class DrakeWorld:
             self._let_go()
             return self._missed(blob, "the piece slipped from the fingers during the lift")
         self._shows, self._offsets = [], []
+        self._misses[blob] = 0
         return Outcome(True)
 
     def _show(self, blob: str) -> Outcome:
@@ -378,9 +384,16 @@ class DrakeWorld:
         return opening >= HELD_OPENING and opening > self._grip_opening - SLIP_CLOSE
 
     def _missed(self, blob: str, why: str) -> Outcome:
+        """Open, look for the blob again; give it up when the camera no longer sees it or
+        ``MISSES_BEFORE_LOST`` grasps in a row closed on nothing where it lies."""
         self.sim.open_gripper()
         self.stats.grasp_failures += 1
-        self._relocate(blob)
+        misses = self._misses[blob] = self._misses.get(blob, 0) + 1
+        if not self._relocate(blob):
+            return self._give_up(blob, Outcome(False, message=f"{why}; {blob} is not in sight"))
+        if misses >= MISSES_BEFORE_LOST:
+            why = f"{why}; {misses} grasps in a row closed on nothing where {blob} lies"
+            return self._give_up(blob, Outcome(False, message=why))
         return Outcome(False, message=why)
 
     def _lost(self, blob: str) -> Outcome:
@@ -388,8 +401,17 @@ class DrakeWorld:
         self.stats.drops += 1
         self._let_go()
         self.sim.open_gripper()
-        self._relocate(blob)
-        return Outcome(False, message=f"{blob} fell from the hand", dropped=True)
+        self.metrics.lost(blob, "dropped")
+        dropped = Outcome(False, message=f"{blob} fell from the hand", dropped=True)
+        if not self._relocate(blob):
+            return self._give_up(blob, replace(dropped, message=f"{dropped.message}, out of sight"))
+        return dropped
+
+    def _give_up(self, blob: str, outcome: Outcome) -> Outcome:
+        """No grasp can reach the piece: the episode cannot finish its kit."""
+        self.stats.lost += 1
+        self.metrics.lost(blob, "given up")
+        return replace(outcome, lost=True)
 
     # --- helpers -----------------------------------------------------------------------------
 
@@ -486,19 +508,21 @@ class DrakeWorld:
         assert isinstance(view, TableView)
         return view
 
-    def _relocate(self, blob: str) -> None:
+    def _relocate(self, blob: str) -> bool:
         """After a miss, a slip or a drop: find the blob again (it may have been knocked or
         dropped), so the next pick aims where it lies now. Both arms first go back to
         neutral: the picker over the table and the presented ball hide pieces from the camera
         (a piece dropped at the cavity lands under the ball). The executive's belief is told
-        only of a drop (``Outcome.dropped``: both arms neutral)."""
+        only of a drop (``Outcome.dropped``: both arms neutral). True if the camera found it."""
         self._move(Arm.PICKER, Target.neutral())
         if self._catcher_away():
             self._move(Arm.CATCHER, Target.neutral())
         view = self._look()
         found = assign(view.blobs, dict(self._blobs))
-        if blob in found:
-            self._blobs[blob].restart(found[blob])
+        if blob not in found:
+            return False
+        self._blobs[blob].restart(found[blob])
+        return True
 
     def _catcher_away(self) -> bool:
         q = self.sim.arm_positions(st.CATCHER)
