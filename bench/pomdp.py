@@ -10,7 +10,11 @@ bench/drake_world.py (bench/results/drake-world/episodes.jsonl) where it holds t
 abstract episodes go to run logs under build/bench-pomdp/, the Drake ones to
 bench/results/pomdp-drake/episodes.jsonl (``--resume`` goes on with both). Writes
 bench/results/pomdp.md, pomdp.png, pomdp-anytime.png and pomdp.jsonl (one summary per
-episode, which tests/pomdp/test_bench.py reruns in part).
+episode, which tests/pomdp/test_bench.py reruns in part), and the Drake episodes' report
+bench/results/pomdp-drake.md (``--drake-only`` runs and writes that part alone:
+
+    .venv/bin/python bench/pomdp.py --drake-only --drake-planners pomcp --jobs 2
+).
 """
 
 from __future__ import annotations
@@ -86,6 +90,14 @@ def parse(argv: Sequence[str] | None = None) -> argparse.Namespace:
         default=f"{POLICY},fast-downward",
         help="the planners run here in the Drake world (default pomcp,fast-downward)",
     )
+    p.add_argument(
+        "--drake-only", action="store_true",
+        help="run only the Drake episodes and write only their report (--drake-output)",
+    )  # fmt: skip
+    p.add_argument(
+        "--drake-output", type=Path, default=RESULTS / "pomdp-drake.md",
+        help="the Drake episodes' report (default bench/results/pomdp-drake.md)",
+    )  # fmt: skip
     p.add_argument("--jobs", type=int, default=2, help="episodes at once (default 2)")
     p.add_argument("--resume", action="store_true", help="go on with the run logs")
     p.add_argument(
@@ -256,36 +268,63 @@ def episodes(
     return list(run.records), len(run.lost), run.total_wall_time_s
 
 
+def command_line(argv: Sequence[str] | None) -> str:
+    """The command that regenerates the report (--resume and --report-only change nothing)."""
+    skip = ("--resume", "--report-only")
+    kept = (shlex.quote(a) for a in (argv or sys.argv[1:]) if a not in skip)
+    return ("bench/pomdp.py " + " ".join(kept)).strip()
+
+
+def drake_part(
+    args: argparse.Namespace, argv: Sequence[str] | None
+) -> tuple[list[EpisodeRecord], int]:
+    """Run (or read) the Drake episodes and write their report; the records and how many
+    episodes could not run."""
+    reference = records_in(args.drake_reference, drake_reference_specs(args.drake_episodes))
+    drake: list[EpisodeRecord] = []
+    lost, wall = 0, 0.0
+    if args.drake_episodes > 0:
+        planners = args.drake_planners.split(",")
+        d_specs = drake_specs(args.drake_episodes, planners, simulations=args.simulations)
+        drake, lost, wall = episodes(d_specs, args.drake_runs, args)
+    lines = [
+        "# The online POMDP policy against replanning in the Drake world",
+        "",
+        f"`.venv/bin/python {command_line(argv)}`: {wall:.0f} s of wall time over the calls "
+        f"that ran its episodes. Machine: {machine_line()}.",
+        "",
+        *drake_section(args, [*reference, *drake], len(reference)),
+    ]
+    if reference or drake:
+        write_markdown(args.drake_output, lines)
+        print(f"wrote {args.drake_output} ({len(reference) + len(drake)} episodes)")
+    return [*reference, *drake], lost
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     args = parse(argv)
+    if args.drake_only:
+        return 1 if drake_part(args, argv)[1] else 0
     start = time.perf_counter()
     specs = comparison_specs(args.episodes, simulations=args.simulations)
     comparison, lost, total = episodes(specs, args.runs / "comparison", args)
     budgets = tuple(int(b) for b in args.budgets.split(","))
     any_specs = anytime_specs(args.anytime_episodes, simulations=budgets)
     anytime, lost2, total2 = episodes(any_specs, args.runs / "anytime", args)
-    reference = records_in(args.drake_reference, drake_reference_specs(args.drake_episodes))
-    drake: list[EpisodeRecord] = []
-    lost3, total3 = 0, 0.0
-    if args.drake_episodes > 0:
-        planners = args.drake_planners.split(",")
-        d_specs = drake_specs(args.drake_episodes, planners, simulations=args.simulations)
-        drake, lost3, total3 = episodes(d_specs, args.drake_runs, args)
+    wall_abstract = total + total2
+    drake, lost3 = drake_part(args, argv)
     wall = time.perf_counter() - start
-    skip = ("--resume", "--report-only")
-    command = "bench/pomdp.py " + " ".join(
-        shlex.quote(a) for a in (argv or sys.argv[1:]) if a not in skip
-    )
     out = args.output
     lines = [
         "# The online POMDP policy against replanning",
         "",
-        f"`.venv/bin/python {command.strip()}`: {total + total2 + total3:.0f} s of wall time "
-        f"over the calls that ran its episodes. Machine: {machine_line()}.",
+        f"`.venv/bin/python {command_line(argv)}`: {wall_abstract:.0f} s of wall time "
+        f"over the calls that ran its abstract episodes. Machine: {machine_line()}.",
+        "",
+        f"The Drake world's episodes have their own report: {args.drake_output.name}.",
         "",
         *abstract_section(args, comparison),
         *anytime_section(args, anytime, comparison),
-        *drake_section(args, [*reference, *drake], len(reference)),
     ]  # fmt: skip
     if args.reading.exists():
         lines += args.reading.read_text().splitlines()
@@ -293,7 +332,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     plot_comparison(rows, out.with_name("pomdp.png"))
     gaps = anytime_gaps(anytime, comparison, "tamp-htn")
     plot_anytime(anytime_points(anytime), gaps, "tamp-htn", out.with_name("pomdp-anytime.png"))
-    all_records = [*comparison, *anytime, *reference, *drake]
+    all_records = [*comparison, *anytime, *drake]
     out.with_suffix(".jsonl").write_text(summaries(all_records))
     write_markdown(out, lines)
     print(f"wrote {out} ({len(all_records)} episodes, {wall:.0f} s)")
