@@ -140,14 +140,16 @@ class DrakeWorld:
     def __enter__(self) -> DrakeWorld:
         return self
 
-    def __exit__(self, *exc: object) -> None:
-        self.close()
+    def __exit__(self, exc_type: type[BaseException] | None, *exc: object) -> None:
+        self.close(record=exc_type is None)
 
-    def close(self) -> None:
+    def close(self, record: bool = True) -> None:
+        """Write the replay (``config.record``; not when ``record`` is False: an episode an
+        error or a signal cut short leaves no file) and release the simulator."""
         if self._closed:
             return
         self._closed = True
-        if self.config.record is not None:
+        if record and self.config.record is not None:
             self.sim.save_replay(Path(self.config.record))
         self.sim.__exit__()
 
