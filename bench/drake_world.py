@@ -70,6 +70,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     plot = reliability_plot(run.records, outdir.with_name(outdir.name + "-insertions.png"))
     lines = report_lines(run.records, title, command.strip(), machine_line())
     lines += ["", f"![predicted against observed insertion success]({plot.name})"]
+    reading = outdir.with_name(outdir.name + "-reading.md")
+    if reading.exists():  # the hand-written reading of the figures, kept beside the run log
+        lines += reading.read_text().splitlines()
     report = outdir.with_suffix(".md")
     write_markdown(report, lines)
     print(f"wrote {report} and {plot}")
