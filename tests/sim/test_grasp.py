@@ -144,7 +144,7 @@ YAWS = (0.0, 37.0, 101.0)
 def test_every_shape_is_picked_at_several_yaws(ik: PickerIK, yaw: float) -> None:
     """All ten shapes, at their places in the default scene, turned by ``yaw``."""
     pieces = tuple(
-        replace(p, yaw_deg=p.yaw_deg + yaw) for p in default_scenario().pieces
+        replace(p, yaw_deg=(p.yaw_deg + yaw) % 360.0) for p in default_scenario().pieces
     )  # fmt: skip
     sim = SimStation(Scenario(pieces=pieces, camera=CameraParams(enabled=False)))
     failures = []

@@ -18,6 +18,7 @@ from tamp.domain.generate import generate
 from tamp.domain.instance import dump
 from tamp.domain.scene import TABLE_TOP_Z
 from tamp.domain.shapes import PIECE_HEIGHT, SHAPE_IDS
+from tamp.motion.poses import GRASP_RISE, INSERT_STANDOFF
 from tamp.sim import station as st
 from tamp.sim.scenario import (
     CameraParams,
@@ -200,7 +201,8 @@ def _insertion_ik(
     station: st.Station, shape: str, point: np.ndarray, rng: np.random.Generator, tries: int = 40
 ) -> np.ndarray | None:
     """Both arms at once: the catcher puts cavity ``shape`` at ``point`` facing the picker,
-    the picker holds a piece 1 cm outside it, aligned with the cavity, without collision."""
+    the picker's TCP where it holds a piece 1 cm outside it (gripped ``GRASP_RISE`` above its
+    centre), aligned with the cavity, without collision."""
     plant = station.plant
     context = station.diagram.CreateDefaultContext()
     plant_context = plant.GetMyMutableContextFromRoot(context)
@@ -208,7 +210,7 @@ def _insertion_ik(
     cavity = plant.GetFrameByName(f"cavity_{shape}", station.catcher_sphere)
     tcp = plant.GetFrameByName("gripper_tcp", station.picker_gripper)
     fingers = plant.GetJointByName("gripper_left", station.picker_gripper).position_start()
-    standoff = PIECE_HEIGHT / 2 + 0.01
+    standoff = PIECE_HEIGHT / 2 + INSERT_STANDOFF + GRASP_RISE  # the motion layer's insert pose
     for attempt in range(tries):
         ik = InverseKinematics(plant, plant_context, with_joint_limits=True)
         q = ik.q()
@@ -250,13 +252,13 @@ def test_both_arms_reach_every_cavity_at_the_insertion_point(
 
 @pytest.mark.slow
 def test_both_arms_reach_every_cavity_in_the_insertion_region(bare_station: st.Station) -> None:
-    """The corners of the 0.10 m cube around the insertion point (README numbers)."""
+    """The corners of the 0.06 m cube around the insertion point (drake_models/README.md)."""
     station = bare_station
     rng = np.random.default_rng(12)
     centre = np.array(st.INSERTION_POINT_W)
     failed = [
         (shape, corner)
-        for corner in itertools.product((-0.05, 0.05), repeat=3)
+        for corner in itertools.product((-0.03, 0.03), repeat=3)
         for shape in SHAPE_IDS
         if _insertion_ik(station, shape, centre + np.array(corner), rng) is None
     ]
