@@ -58,7 +58,7 @@ from tamp.domain.shapes import PIECE_DIAMETER, PIECE_HEIGHT
 from tamp.motion.station_geometry import StationGeometry
 from tamp.motion.types import Arm, HeldPiece, MotionState
 from tamp.sim import station as st
-from tamp.sim.models import MODELS_DIR, TABLE_TOP_Z, make_parser
+from tamp.sim.models import TABLE_TOP_Z, add_wam
 
 PIECE_SLOTS = 10
 """Table pieces a planning model can hold (the toy has ten)."""
@@ -121,13 +121,7 @@ class ArmModel:
 
         builder = RobotDiagramBuilder(time_step=0.0)
         plant = builder.plant()
-        (instance,) = make_parser(plant).AddModels(MODELS_DIR / "wam7.urdf")
-        plant.RenameModelInstance(instance, arm.value)
-        plant.WeldFrames(
-            plant.world_frame(),
-            plant.GetFrameByName("wam_base", instance),
-            geometry.pose(f"{arm.value}::wam_base"),
-        )
+        instance = add_wam(plant, arm.value, geometry.pose(f"{arm.value}::wam_base"))
         link7 = plant.GetBodyByName("wam_link7", instance)
         ee = plant.AddModelInstance("end_effector")
         obstacles = plant.AddModelInstance("obstacles")

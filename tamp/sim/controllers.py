@@ -48,7 +48,7 @@ from pydrake.trajectories import PiecewisePolynomial, Trajectory
 
 from tamp.arrays import Array, vec
 from tamp.errors import TampError
-from tamp.sim.models import MODELS_DIR, make_parser
+from tamp.sim.models import MODELS_DIR, add_wam, make_parser
 
 ARM_JOINTS = 7
 BANDWIDTH = 30.0
@@ -83,8 +83,7 @@ class ArmDynamics:
         if end_effector not in END_EFFECTORS:
             raise TampError(f"unknown end effector {end_effector!r} (known: gripper, sphere)")
         plant = MultibodyPlant(0.0)
-        (arm,) = make_parser(plant).AddModels(MODELS_DIR / "wam7.urdf")
-        plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("wam_base", arm))
+        arm = add_wam(plant)
         body = plant.AddRigidBody(f"{end_effector}_lumped", arm, _lumped_inertia(end_effector))
         plant.WeldFrames(plant.GetFrameByName("wam_tool_plate", arm), body.body_frame())
         # A point mass at the TCP whose mass is a parameter: what the gripper holds.

@@ -21,8 +21,10 @@ from pathlib import Path
 import numpy as np
 import numpy.typing as npt
 import pydrake
+from pydrake.math import RigidTransform
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
+from pydrake.multibody.tree import ModelInstanceIndex
 
 from tamp.arrays import Array
 from tamp.domain.scene import TABLE_TOP_Z, TABLE_X, TABLE_Y
@@ -98,6 +100,23 @@ def make_parser(plant: MultibodyPlant, model_name_prefix: str = "") -> Parser:
     parser = Parser(plant, model_name_prefix) if model_name_prefix else Parser(plant)
     parser.SetStrictParsing()
     return configure_parser(parser)
+
+
+WAM_URDF = "wam7.urdf"
+
+
+def add_wam(
+    plant: MultibodyPlant, name: str | None = None, X_WB: RigidTransform | None = None
+) -> ModelInstanceIndex:
+    """One WAM (``WAM_URDF``) in ``plant``, renamed ``name``, its base welded at ``X_WB`` (the
+    world origin by default): the arm of every hand-built plant, the controllers' and the
+    planning models' (the station's comes from the same file through its directives)."""
+    (arm,) = make_parser(plant).AddModels(MODELS_DIR / WAM_URDF)
+    if name is not None:
+        plant.RenameModelInstance(arm, name)
+    base = plant.GetFrameByName("wam_base", arm)
+    plant.WeldFrames(plant.world_frame(), base, X_WB or RigidTransform())
+    return arm
 
 
 def offline_environment(cache_root: Path, allow: str = "none") -> dict[str, str]:
