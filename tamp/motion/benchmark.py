@@ -19,12 +19,9 @@ first cycle (``run_cycle``) against the committed one.
 
 from __future__ import annotations
 
-import os
-import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, replace
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -39,7 +36,7 @@ from tamp.motion.retime import RetimeError, retime
 from tamp.motion.trajectory import line_function
 from tamp.motion.types import Arm, Method, MotionError, MotionState, PoseKind, TablePiece, Target
 from tamp.sim import station as st
-from tamp.sim.models import offline_environment
+from tamp.sim.models import offline
 
 PIECES = 4
 DETOURS = 30
@@ -200,8 +197,7 @@ def run_benchmark(
     """``cycles`` cycles and ``detours`` detours on one fresh planner, offline, with its
     poses built afresh in a temporary cache."""
     say = progress or (lambda line: None)
-    with tempfile.TemporaryDirectory() as cache:
-        os.environ.update(offline_environment(Path(cache)))
+    with offline():
         start = time.perf_counter()
         planner = MotionPlanner()
         loaded = time.perf_counter() - start

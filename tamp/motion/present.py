@@ -37,15 +37,10 @@ def present_pose() -> tuple[Joints, Joints]:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """``python -m tamp.motion.present``: print the ``present`` pose for tamp.sim.poses."""
-    import os
-    import tempfile
-    from pathlib import Path
-
-    from tamp.sim.models import offline_environment
+    from tamp.sim.models import offline
 
     del argv
-    with tempfile.TemporaryDirectory() as cache:
-        os.environ.update(offline_environment(Path(cache)))
+    with offline():
         picker, catcher = present_pose()
     print(f"PRESENT_PICKER: Joints = {picker}")
     print(f"PRESENT_CATCHER: Joints = {catcher}")

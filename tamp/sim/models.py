@@ -9,12 +9,15 @@ from what this module writes.
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import importlib.resources
 import json
 import math
+import os
 import sys
-from collections.abc import Iterable, Sequence
+import tempfile
+from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -139,6 +142,24 @@ def offline_environment(cache_root: Path, allow: str = "none") -> dict[str, str]
         key += "-" + hashlib.sha256(spec["strip_prefix"].encode()).hexdigest()
     (cache_root / "drake" / "package_map" / key).mkdir(parents=True, exist_ok=True)
     return {"DRAKE_ALLOW_NETWORK": allow, "XDG_CACHE_HOME": str(cache_root)}
+
+
+@contextlib.contextmanager
+def offline(allow: str = "none") -> Iterator[Path]:
+    """Run the body under ``offline_environment`` in a fresh temporary cache (yielded), and
+    put the process's environment back afterwards: a library call must not leave Meshcat
+    disabled, or XDG_CACHE_HOME pointing at a deleted folder, for whatever runs next."""
+    with tempfile.TemporaryDirectory() as cache:
+        saved = {k: os.environ.get(k) for k in ("DRAKE_ALLOW_NETWORK", "XDG_CACHE_HOME")}
+        os.environ.update(offline_environment(Path(cache), allow))
+        try:
+            yield Path(cache)
+        finally:
+            for k, v in saved.items():
+                if v is None:
+                    os.environ.pop(k, None)
+                else:
+                    os.environ[k] = v
 
 
 # ---------------------------------------------------------------------------------------------

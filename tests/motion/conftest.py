@@ -13,11 +13,13 @@ import pytest
 from tamp.sim.models import offline_environment
 
 
+# Session-scoped, so it outlives the motion tests in their worker: Meshcat on localhost stays
+# allowed (nothing is downloaded either way) for the replay and --record tests that follow.
 @pytest.fixture(scope="session")
 def drake_offline(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path]:
     cache = tmp_path_factory.mktemp("drake-cache")
     mp = pytest.MonkeyPatch()
-    for k, v in offline_environment(cache).items():
+    for k, v in offline_environment(cache, allow="meshcat").items():
         mp.setenv(k, v)
     yield cache
     mp.undo()

@@ -14,10 +14,14 @@ from tamp.perception.scenes import perception_station_camera
 from tamp.sim.models import offline_environment
 
 
+# Session-scoped, so it outlives this folder's tests in the worker that ran them: Meshcat on
+# localhost stays allowed (nothing is downloaded either way) for the replay and --record tests.
 @pytest.fixture(scope="session", autouse=True)
 def offline(tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:
     with pytest.MonkeyPatch.context() as mp:
-        for k, v in offline_environment(tmp_path_factory.mktemp("drake-cache")).items():
+        for k, v in offline_environment(
+            tmp_path_factory.mktemp("drake-cache"), allow="meshcat"
+        ).items():
             mp.setenv(k, v)
         yield
 
