@@ -134,6 +134,8 @@ def parse(argv: Sequence[str] | None = None) -> argparse.Namespace:
 
 
 def _ci(r: Row) -> str:
+    if not r.successes:  # no executed cost to average
+        return "-"
     ci = "-" if math.isnan(r.ci95) else f"{r.ci95:.2f}"
     return f"{r.mean_cost:.2f} ± {ci}"
 
@@ -156,7 +158,7 @@ def pairs_line(records: Sequence[EpisodeRecord], others: Sequence[str]) -> str:
     parts = []
     for b in others:
         n, d, h = paired_differences(records, POLICY, b)
-        parts.append(f"vs {b}: {d:+.2f} ± {h:.2f} over {n}")
+        parts.append(f"vs {b}: {d:+.2f} ± {h:.2f} over {n}" if n else f"vs {b}: no seed")
     return (
         "Paired on the seeds both finished (pomcp's executed cost minus the other's, mean ± 95%): "
         + "; ".join(parts) + "."
@@ -235,7 +237,9 @@ def drake_section(
         "The default scene laid out by each seed, as bench/drake_world.py runs tamp-htn; no "
         "wrong answers, grasps and insertions fail by physics. Episodes run: "
         f"{ran} (tamp-htn's {reference} read from {args.drake_reference.relative_to(ROOT)}). "
-        f"pomcp: {args.simulations} simulations per decision, forced failures off.",
+        f"pomcp: {args.simulations} simulations per decision, forced failures off. Why "
+        "episodes fail in this world, whatever the planner: bench/results/drake-world.md "
+        "(its reading).",
         "",
         *table(compare(records)),
         "",
@@ -295,6 +299,9 @@ def drake_part(
         "",
         *drake_section(args, [*reference, *drake], len(reference)),
     ]
+    reading = args.drake_output.with_name(args.drake_output.stem + "-reading.md")
+    if reading.exists():  # the hand-written reading of the figures
+        lines += reading.read_text().splitlines()
     if reference or drake:
         write_markdown(args.drake_output, lines)
         print(f"wrote {args.drake_output} ({len(reference) + len(drake)} episodes)")
