@@ -74,3 +74,23 @@ def test_the_comparison_reruns_its_first_seed_per_planner() -> None:
         fresh = run_spec(spec).summary
         assert {k: getattr(fresh, k) for k in DECIDED} == {k: committed[k] for k in DECIDED}
         assert fresh.executed_cost == pytest.approx(committed["executed_cost"], abs=1e-6)
+
+
+# ----------------------------------------------------------------------------- the Drake world
+
+
+def test_the_drake_table_is_the_committed_episodes_aggregate() -> None:
+    """pomdp-drake.md's success column counts its run logs' episodes (tamp-htn's from
+    bench/drake_world.py's log), so the report cannot drift from them."""
+    from tamp.bench.episodes import EPISODES_FILE
+    from tamp.bench.runlog import read_runs
+
+    report = (RESULTS / "pomdp-drake.md").read_text()
+    logs = (RESULTS / "pomdp-drake" / EPISODES_FILE, RESULTS / "drake-world" / EPISODES_FILE)
+    runs = [r for log in logs for r in read_runs(log)]
+    for planner in (POLICY, "fast-downward", "tamp-htn"):
+        mine = [r["summary"] for r in runs if r["spec"]["planner"] == planner]
+        assert len(mine) == 10
+        cells = _table_row(report, planner)
+        assert cells[1] == f"{sum(s['success'] for s in mine)}/{len(mine)}"
+        assert cells[3] == f"{statistics.fmean(s['questions'] for s in mine):.2f}"
