@@ -20,7 +20,7 @@ import shutil
 import tempfile
 import time
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from multiprocessing.connection import Connection
 from typing import Any
 
@@ -44,6 +44,8 @@ from tamp.processes import guard_group, kill_tree, watch_pipe
 
 # Extra seconds a planner gets beyond its timeout before its process group is killed.
 GRACE_S = 5.0
+SERVER_GONE = "UNAVAILABLE:"
+"""gRPC's status in the error of an engine whose server process died or closed its socket."""
 
 
 def setup_environment(engine: str | None = None) -> None:
@@ -150,13 +152,41 @@ def solve(
     timeout: float = 60.0,
     memory_mb: int | None = None,
 ) -> PlanResult:
-    """Solve ``inst`` with a registered planner and return the validated result."""
+    """Solve ``inst`` with a registered planner and return the validated result.
+
+    An engine whose server went away mid-call (``SERVER_GONE`` in its error: aries-opt's
+    gRPC server, about once in a few hundred calls here) is tried once more within what is
+    left of ``timeout``: that is a transport failure, not the planner's answer."""
     spec = get_planner(planner)
     spec.check(encoding)
     if spec.kind == "policy":
         raise UnsupportedError(f"{planner} is an online policy: run it with tamp run or evaluate")
     start = time.perf_counter()
     graph = belief_graph(inst)  # once: the child encodes with it, the validation reuses it
+    result = _attempt(inst, graph, spec, encoding, timeout, memory_mb)
+    left = timeout - (time.perf_counter() - start)
+    if result.status is Status.CRASH and SERVER_GONE in result.message and left > 1.0:
+        again = _attempt(inst, graph, spec, encoding, left, memory_mb)
+        note = "retried once: the engine's server went away on the first call"
+        result = replace(
+            again,
+            wall_time_s=time.perf_counter() - start,
+            message=f"{again.message} ({note})" if again.message else note,
+        )
+    return result
+
+
+def _attempt(
+    inst: Instance,
+    graph: BeliefGraph,
+    spec: PlannerSpec,
+    encoding: str,
+    timeout: float,
+    memory_mb: int | None,
+) -> PlanResult:
+    """One call of the planner in its own process group (see ``solve``)."""
+    planner = spec.name
+    start = time.perf_counter()
     ctx = mp.get_context("fork")
     recv, send = ctx.Pipe(duplex=False)
     workdir = tempfile.mkdtemp(prefix="tamp-plan-")
