@@ -5,7 +5,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo demo-abstract test test-all test-slow static lint bench domains models render view clean notebooks notebooks-html
+.PHONY: demo demo-abstract test test-all test-slow static lint bench bench-calibration domains models render view clean notebooks notebooks-html
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -71,7 +71,33 @@ bench: $(STAMP)
 	$(BIN)/python bench/motion.py
 	$(BIN)/python bench/perception.py
 	$(BIN)/python bench/sim.py
+	$(BIN)/python bench/insertion.py --shapes hexagon,triangle,cross,star5
 	$(BIN)/python bench/drake_world.py --episodes 10 --pieces 10 --seed 0
+	$(BIN)/python bench/grip_trace.py
+	$(BIN)/python bench/replay.py
+	$(BIN)/python bench/pomdp_decisions.py --episodes 10 --simulations 300
+	$(BIN)/python bench/pomdp.py --jobs 2 --drake-episodes 0
+	$(BIN)/python bench/pomdp.py --drake-only --drake-planners pomcp,fast-downward --jobs 2
+	$(MAKE) bench-calibration
+
+# The calibration report and its closed loop (thesis against calibrated beliefs): the
+# held-out measurement, then the calibrated episodes beside bench/drake_world.py's.
+CAL_ABSTRACT := --world abstract --pieces 10 --episodes 200 --seed 0 --planners tamp-htn:htn \
+	--wrong-answer-rate 0.05 --grasp-failure-rate 0.05 --poor-grasp-rate 0.1 --pose-errors --jobs 2
+bench-calibration: $(STAMP)
+	$(BIN)/python bench/calibration.py --targets abstract,drake-default,drake-hard --scenes 100
+	rm -rf bench/results/calibration-drake bench/results/calibration-abstract-*
+	$(BIN)/tamp evaluate --world drake --pieces 10 --episodes 10 --seed 0 \
+		--planners tamp-htn:htn --noise-model tamp/data/noise-models/drake-default.json \
+		--jobs 2 -o bench/results/calibration-drake
+	$(BIN)/tamp evaluate $(CAL_ABSTRACT) -o bench/results/calibration-abstract-thesis
+	$(BIN)/tamp evaluate $(CAL_ABSTRACT) --noise-model tamp/data/noise-models/abstract.json \
+		-o bench/results/calibration-abstract-calibrated
+	$(BIN)/python bench/calibration.py --report-only \
+		--drake-episodes bench/results/drake-world,bench/results/calibration-drake \
+		--drake-about "ten seeded ten-piece episodes, tamp-htn on the htn encoding, physical insertion: thesis by python bench/drake_world.py (bench/results/drake-world), calibrated with the drake-default noise model (bench/results/calibration-drake)" \
+		--abstract-episodes bench/results/calibration-abstract-thesis,bench/results/calibration-abstract-calibrated \
+		--abstract-about "200 seeded ten-piece episodes, tamp-htn on the htn encoding, faults wrong 0.05, grasp 0.05, poor 0.1 and pose errors; calibrated with the abstract noise model"
 
 # JupyterLab on notebooks/, served on localhost only (installs the notebooks extra first).
 # Extra options go in LAB_ARGS, e.g. `make notebooks LAB_ARGS="--no-browser --allow-root"`.
