@@ -13,7 +13,6 @@ turns into the report and its reliability plot.
 from __future__ import annotations
 
 import argparse
-import shlex
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -21,7 +20,7 @@ from pathlib import Path
 from tamp.bench.drake_report import reliability_plot, report_lines
 from tamp.bench.episodes import EpisodeSpec, run_episodes
 from tamp.bench.machine import machine_line
-from tamp.bench.report import write_markdown
+from tamp.bench.report import reading_lines, script_command, write_markdown
 
 RESULTS = Path(__file__).resolve().parent / "results"
 
@@ -61,19 +60,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         for seed in range(args.seed, args.seed + args.episodes)
     ]
     run = run_episodes(specs, outdir, args.jobs, resume=args.resume, force=not args.resume)
-    # --resume only continues the run log, so the command that regenerates the report omits it.
-    kept = [a for a in sys.argv[1:] if a != "--resume"]
-    command = "python bench/drake_world.py " + " ".join(shlex.quote(a) for a in kept)
+    command = script_command("python bench/drake_world.py", sys.argv[1:])
     title = "Drake world: seeded episodes" + (
         f", pushes of up to {args.disturbance:g} mm" if args.disturbance > 0 else ""
     )
     plot = reliability_plot(run.records, outdir.with_name(outdir.name + "-insertions.png"))
-    lines = report_lines(run.records, title, command.strip(), machine_line())
-    lines += ["", f"![predicted against observed insertion success]({plot.name})"]
-    reading = outdir.with_name(outdir.name + "-reading.md")
-    if reading.exists():  # the hand-written reading of the figures, kept beside the run log
-        lines += reading.read_text().splitlines()
     report = outdir.with_suffix(".md")
+    lines = report_lines(run.records, title, command, machine_line())
+    lines += ["", f"![predicted against observed insertion success]({plot.name})"]
+    lines += reading_lines(report)
     write_markdown(report, lines)
     print(f"wrote {report} and {plot}")
     return 0

@@ -12,14 +12,13 @@ failed insertion; the trace shows how.
 from __future__ import annotations
 
 import argparse
-import shlex
 import sys
 from collections.abc import Sequence
 from pathlib import Path
 
 from tamp.bench.grip_trace import CELLS, trace_episode
 from tamp.bench.machine import machine_line
-from tamp.bench.report import markdown_table, write_markdown
+from tamp.bench.report import markdown_table, script_command, write_markdown
 
 RESULTS = Path(__file__).resolve().parent / "results"
 
@@ -41,13 +40,13 @@ def parse(argv: Sequence[str] | None = None) -> argparse.Namespace:
 def main(argv: Sequence[str] | None = None) -> int:
     args = parse(argv)
     samples, episode = trace_episode(args.pieces, args.seed)
-    command = "python bench/grip_trace.py " + " ".join(shlex.quote(a) for a in sys.argv[1:])
+    command = script_command("python bench/grip_trace.py", sys.argv[1:])
     rows = [s.cells() for s in samples[: args.max_rows]]
     s = episode.summary
     lines = [
         f"# The held piece in the fingers: seed {args.seed}, {args.pieces} pieces",
         "",
-        f"`{command.strip()}`  ",
+        f"`{command}`  ",
         f"Machine: {machine_line()}.",
         "",
         f"The episode: {'success' if s.success else 'failure: ' + s.failure}; {s.actions} "

@@ -22,7 +22,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import shlex
 import sys
 import time
 from collections.abc import Sequence
@@ -49,7 +48,7 @@ from tamp.bench.pomdp import (
     plot_comparison,
     records_in,
 )
-from tamp.bench.report import markdown_table, write_markdown
+from tamp.bench.report import markdown_table, reading_lines, script_command, write_markdown
 
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "bench" / "results"
@@ -272,18 +271,9 @@ def episodes(
     return list(run.records), len(run.lost), run.total_wall_time_s
 
 
-def command_line(argv: Sequence[str] | None) -> str:
-    """The command that regenerates the report (--resume and --report-only change nothing)."""
-    skip = ("--resume", "--report-only")
-    kept = (shlex.quote(a) for a in (argv or sys.argv[1:]) if a not in skip)
-    return ("bench/pomdp.py " + " ".join(kept)).strip()
-
-
-def drake_part(
-    args: argparse.Namespace, argv: Sequence[str] | None
-) -> tuple[list[EpisodeRecord], int]:
-    """Run (or read) the Drake episodes and write their report; the records and how many
-    episodes could not run."""
+def drake_part(args: argparse.Namespace, command: str) -> tuple[list[EpisodeRecord], int]:
+    """Run (or read) the Drake episodes and write their report (``command`` regenerates
+    it); the records and how many episodes could not run."""
     reference = records_in(args.drake_reference, drake_reference_specs(args.drake_episodes))
     drake: list[EpisodeRecord] = []
     lost, wall = 0, 0.0
@@ -294,14 +284,12 @@ def drake_part(
     lines = [
         "# The online POMDP policy against replanning in the Drake world",
         "",
-        f"`.venv/bin/python {command_line(argv)}`: {wall:.0f} s of wall time over the calls "
-        f"that ran its episodes. Machine: {machine_line()}.",
+        f"`{command}`: {wall:.0f} s of wall time over the calls that ran its episodes. "
+        f"Machine: {machine_line()}.",
         "",
         *drake_section(args, [*reference, *drake], len(reference)),
     ]
-    reading = args.drake_output.with_name(args.drake_output.stem + "-reading.md")
-    if reading.exists():  # the hand-written reading of the figures
-        lines += reading.read_text().splitlines()
+    lines += reading_lines(args.drake_output)
     if reference or drake:
         write_markdown(args.drake_output, lines)
         print(f"wrote {args.drake_output} ({len(reference) + len(drake)} episodes)")
@@ -310,8 +298,9 @@ def drake_part(
 
 def main(argv: Sequence[str] | None = None) -> int:
     args = parse(argv)
+    command = script_command(".venv/bin/python bench/pomdp.py", argv or sys.argv[1:])
     if args.drake_only:
-        return 1 if drake_part(args, argv)[1] else 0
+        return 1 if drake_part(args, command)[1] else 0
     start = time.perf_counter()
     specs = comparison_specs(args.episodes, simulations=args.simulations)
     comparison, lost, total = episodes(specs, args.runs / "comparison", args)
@@ -319,13 +308,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     any_specs = anytime_specs(args.anytime_episodes, simulations=budgets)
     anytime, lost2, total2 = episodes(any_specs, args.runs / "anytime", args)
     wall_abstract = total + total2
-    drake, lost3 = drake_part(args, argv)
+    drake, lost3 = drake_part(args, command)
     wall = time.perf_counter() - start
     out = args.output
     lines = [
         "# The online POMDP policy against replanning",
         "",
-        f"`.venv/bin/python {command_line(argv)}`: {wall_abstract:.0f} s of wall time "
+        f"`{command}`: {wall_abstract:.0f} s of wall time "
         f"over the calls that ran its abstract episodes. Machine: {machine_line()}.",
         "",
         f"The Drake world's episodes have their own report: {args.drake_output.name}.",

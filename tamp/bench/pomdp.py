@@ -227,8 +227,10 @@ def paired_differences(
         (r.spec.planner, r.spec.seed): r.summary.executed_cost for r in records if r.summary.success
     }
     diffs = [cost[(a, s)] - cost[(b, s)] for (p, s) in cost if p == a and (b, s) in cost]
-    if len(diffs) < 2:
-        return len(diffs), math.nan, math.nan
+    if not diffs:
+        return 0, math.nan, math.nan
+    if len(diffs) == 1:  # a mean, but no spread to bound it
+        return 1, diffs[0], math.nan
     half = 1.96 * statistics.stdev(diffs) / math.sqrt(len(diffs))
     return len(diffs), statistics.fmean(diffs), half
 
@@ -271,21 +273,11 @@ def anytime_gaps(
     """Per budget: (simulations, seeds, mean, 95% half-width) of pomcp's executed cost minus
     ``other``'s in the comparison, over the seeds both finished: the anytime points ran on
     different numbers of seeds, so only the paired gap compares them."""
-    theirs = {
-        r.spec.seed: r.summary.executed_cost
-        for r in comparison
-        if r.spec.planner == other and r.summary.success
-    }
+    theirs = [r for r in comparison if r.spec.planner == other]
     out = []
     for sims, _ in anytime_points(anytime):
-        diffs = [
-            r.summary.executed_cost - theirs[r.spec.seed]
-            for r in anytime
-            if r.spec.simulations == sims and r.summary.success and r.spec.seed in theirs
-        ]
-        sd = statistics.stdev(diffs) if len(diffs) > 1 else math.nan
-        mean = statistics.fmean(diffs) if diffs else math.nan
-        out.append((sims, len(diffs), mean, 1.96 * sd / math.sqrt(len(diffs)) if diffs else sd))
+        at = [r for r in anytime if r.spec.simulations == sims]
+        out.append((sims, *paired_differences([*at, *theirs], POLICY, other)))
     return out
 
 

@@ -13,6 +13,7 @@ import datetime as dt
 import html
 import io
 import json
+import shlex
 import statistics
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -301,6 +302,22 @@ def spread(xs: Sequence[float], scale: float = 1.0, digits: int = 1) -> tuple[st
     ys = [x * scale for x in xs]
     p90 = float(np.percentile(ys, 90))
     return (f"{statistics.median(ys):.{digits}f}", f"{p90:.{digits}f}", f"{max(ys):.{digits}f}")
+
+
+def script_command(
+    script: str, argv: Sequence[str], skip: Sequence[str] = ("--resume", "--report-only")
+) -> str:
+    """The command line that regenerates a script's report: ``script`` and its arguments,
+    without those in ``skip`` (going on with a run log or rewriting its report changes no
+    figure)."""
+    return " ".join([script, *(shlex.quote(a) for a in argv if a not in skip)])
+
+
+def reading_lines(report: Path) -> list[str]:
+    """The hand-written reading kept beside ``report`` (``<stem>-reading.md``), to append to
+    it; none when there is no such file."""
+    reading = report.with_name(report.stem + "-reading.md")
+    return reading.read_text().splitlines() if reading.exists() else []
 
 
 def write_markdown(path: Path, lines: Sequence[str]) -> str:

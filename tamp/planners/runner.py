@@ -163,10 +163,10 @@ def solve(
         raise UnsupportedError(f"{planner} is an online policy: run it with tamp run or evaluate")
     start = time.perf_counter()
     graph = belief_graph(inst)  # once: the child encodes with it, the validation reuses it
-    result = _attempt(inst, graph, spec, encoding, timeout, memory_mb)
+    result = _attempt(inst, graph, spec, encoding, timeout, memory_mb, start)
     left = timeout - (time.perf_counter() - start)
     if result.status is Status.CRASH and SERVER_GONE in result.message and left > 1.0:
-        again = _attempt(inst, graph, spec, encoding, left, memory_mb)
+        again = _attempt(inst, graph, spec, encoding, left, memory_mb, time.perf_counter())
         note = "retried once: the engine's server went away on the first call"
         result = replace(
             again,
@@ -183,10 +183,11 @@ def _attempt(
     encoding: str,
     timeout: float,
     memory_mb: int | None,
+    start: float,
 ) -> PlanResult:
-    """One call of the planner in its own process group (see ``solve``)."""
+    """One call of the planner in its own process group (see ``solve``); its wall time
+    counts from ``start``."""
     planner = spec.name
-    start = time.perf_counter()
     ctx = mp.get_context("fork")
     recv, send = ctx.Pipe(duplex=False)
     workdir = tempfile.mkdtemp(prefix="tamp-plan-")

@@ -150,8 +150,9 @@ def offline(allow: str = "none") -> Iterator[Path]:
     put the process's environment back afterwards: a library call must not leave Meshcat
     disabled, or XDG_CACHE_HOME pointing at a deleted folder, for whatever runs next."""
     with tempfile.TemporaryDirectory() as cache:
-        saved = {k: os.environ.get(k) for k in ("DRAKE_ALLOW_NETWORK", "XDG_CACHE_HOME")}
-        os.environ.update(offline_environment(Path(cache), allow))
+        env = offline_environment(Path(cache), allow)
+        saved = {k: os.environ.get(k) for k in env}
+        os.environ.update(env)
         try:
             yield Path(cache)
         finally:

@@ -22,6 +22,14 @@ from tamp.worlds.drake.touch import Search
 
 ON_TABLE = 0.01
 """m: a piece whose centroid is within this of its resting height lies on the table."""
+REST_Z = TABLE_TOP_Z + PIECE_HEIGHT / 2
+"""m: the centroid height of a piece lying flat on the table."""
+
+
+def _tilt_deg(r_zz: float) -> float:
+    """The angle (degrees) between a rotated z axis and the original, from the rotation
+    matrix's zz entry."""
+    return math.degrees(math.acos(max(-1.0, min(1.0, float(r_zz)))))
 
 
 @dataclass
@@ -89,7 +97,7 @@ class Metrics:
                 blob, cavity, shape,
                 offset_mm=1000 * float(math.hypot(p[0], p[1])),
                 angle_deg=(yaw + period / 2) % period - period / 2,
-                tilt_deg=math.degrees(math.acos(max(-1.0, min(1.0, float(R[2, 2]))))),
+                tilt_deg=_tilt_deg(R[2, 2]),
                 start_pose=X_WP, cavity_pose=X_WC,
             )  # fmt: skip
         self.insertions.append(record)
@@ -123,10 +131,10 @@ class Metrics:
         else:
             X = self.truth.piece_pose(label)
             x, y, z = (float(v) for v in X.translation())
-            tilt = math.degrees(math.acos(max(-1.0, min(1.0, float(X.rotation().matrix()[2, 2])))))
             if z < TABLE_TOP_Z - PIECE_HEIGHT:
                 where = "fallen off the table"
-            elif abs(z - (TABLE_TOP_Z + PIECE_HEIGHT / 2)) < ON_TABLE:
+            elif abs(z - REST_Z) < ON_TABLE:
+                tilt = _tilt_deg(X.rotation().matrix()[2, 2])
                 where = f"on the table at ({x:.3f}, {y:.3f}) m, tilted {tilt:.0f} deg"
             else:
                 where = (
@@ -141,11 +149,10 @@ class Metrics:
         if d.push <= 0.0 or d.rate <= 0.0 or self.rng.random() >= d.rate:
             return False
         held = self.truth.held_piece()
-        rest = TABLE_TOP_Z + PIECE_HEIGHT / 2
         on_table = [
             label
             for label, X in self.truth.piece_poses().items()
-            if label != held and abs(float(X.translation()[2]) - rest) < ON_TABLE
+            if label != held and abs(float(X.translation()[2]) - REST_Z) < ON_TABLE
         ]
         if not on_table:
             return False
