@@ -169,13 +169,9 @@ def run_motion(args: argparse.Namespace) -> int:
             f"{mo.duration:5.2f} s (time-optimal {mo.optimal_duration:5.2f} s), "
             f"{1000 * (mo.ik_time + mo.plan_time):6.1f} ms to plan"
         )
-    serve = None if args.duration is None else args.duration
-    try:
-        shown = show_motion(cycle.motions, state, scenario, port=args.port, html=args.html,
-                            serve_s=serve)  # fmt: skip
-    except KeyboardInterrupt:  # the normal way to stop serving
-        print("stopped", flush=True)
-        return EXIT_OK
+    serve = None if args.duration is None else args.duration  # Ctrl-C ends only the wait
+    shown = show_motion(cycle.motions, state, scenario, port=args.port, html=args.html,
+                        serve_s=serve)  # fmt: skip
     print(f"{len(cycle.motions)} motions, {cycle.duration:.2f} s of motion, shown at {shown.url}")
     if shown.html is not None:
         print(f"wrote {shown.html}")

@@ -129,12 +129,19 @@ def _scene(state: MotionState, base: Scenario, host: str, port: int | None) -> S
 
 
 def _serve(serve_s: float | None) -> None:
-    """Keep the server up ``serve_s`` seconds; None: until Ctrl-C, which ends only the wait."""
-    if serve_s is None:
-        try:
+    """Keep the server up ``serve_s`` seconds (None: for ever); Ctrl-C ends only the wait.
+
+    Only the wait: a Ctrl-C before it (while the motions are drawn or the file written) is the
+    command's interrupt, and SIGTERM is never a normal stop."""
+    from tamp.processes import Terminated
+
+    try:
+        if serve_s is None:
             while True:
                 time.sleep(1.0)
-        except KeyboardInterrupt:
-            pass
-    elif serve_s > 0:
-        time.sleep(serve_s)
+        elif serve_s > 0:
+            time.sleep(serve_s)
+    except Terminated:
+        raise
+    except KeyboardInterrupt:
+        pass
