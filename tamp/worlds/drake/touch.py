@@ -21,11 +21,12 @@ The search (``Toucher.search``) repeats the push at small shifts of the hand alo
 the pads and small turns of the wrist about the cavity's axis, nearest the plan first (a step
 along the pads counting least), until one goes in or ``MAX_PUSHES`` were felt. Measured on
 held pieces (``SimStation.truth``, by the experimenter): between the shows and the insertion
-the piece slides in the fingers, up to 1.7 mm along the pads and several millimetres along
-the approach axis, and its turn is known to 1 to 3 degrees, while a star's cavity forgives
-about half a millimetre and 2 degrees; where the errors add up past the search's reach the
-insertion fails as a pose miss. Nothing here reads the simulator's truth: only
-``SimStation.arm_positions`` and the robot's own model and gains.
+the piece slides in the fingers, 0 to 2 mm along the pads and 1 to 2 mm along the approach
+axis (the world aims at the mean, ``SHOW_TO_INSERT_DRIFT``), and its turn is known to 1 to 3
+degrees, while a star's cavity forgives about half a millimetre and 2 degrees; where the
+errors add up past the search's reach the insertion fails as a pose miss. Nothing here
+reads the simulator's truth: only ``SimStation.arm_positions`` and the robot's own model and
+gains.
 """
 
 from __future__ import annotations

@@ -72,6 +72,15 @@ SERVO_ROUNDS = 3
 SERVO_TOLERANCE = 5e-4
 """rad: the joint error the world leaves at a grasp or an insertion."""
 SERVO_TIME = 0.2
+SHOW_TO_INSERT_DRIFT = (-0.0012, 0.0, 0.0010)
+"""m: how far a held piece slides in the fingers (TCP frame: along the pads, across them,
+along the approach axis) between where the shows see it and the insertion: the arm's moves
+to neutral, to the cavity and down to the standoff. Measured by the experimenter (the true
+piece in the TCP frame, as bench/results/grip-trace.md lists it) on the ten shapes of seed
+0: along -0.0 (cross, star6) to -2.0 mm, mean -1.2; down +0.8 to +2.3 mm, mean +1.0; the
+shows themselves see it to 0.5 mm. The robot
+expects the mean: like a calibrated sensor offset, it is a property of this gripper and these
+motions, not of the episode."""
 HELD_OPENING = 0.003
 """m: fingers closed to less than this from the centre line hold nothing (the narrowest
 grip of any piece leaves each pad more than 7 mm out)."""
@@ -328,6 +337,7 @@ class DrakeWorld:
             self._move(Arm.PICKER, Target.retreat())
             return Outcome(True)
         self.stats.insert_failures += 1
+        self._shows, self._offsets = [], []  # the pushes moved the piece: the shows are stale
         self.toucher.back_out(q_insert)
         self.metrics.after_insert(record, search)
         self._move(Arm.PICKER, Target.retreat())
@@ -438,13 +448,14 @@ class DrakeWorld:
     def _placed(self, held: HeldPiece, shape: str) -> HeldPiece:
         """Where ``held`` sits in the fingers as ``shape``: across the fingers where they
         centred it (``squeezed_offset``: exact, the coupled fingers put it there), along the
-        pads and the approach axis where the shows saw its centroid. The shows' estimate
+        pads and the approach axis where the shows of this try saw its centroid, moved by
+        the drift the arm's moves bring (``SHOW_TO_INSERT_DRIFT``). The shows' estimate
         across the fingers is not used: the fingers' shading biases it by up to 4 mm there
-        (measured), while along the pads it is within 0.2 mm."""
+        (measured), while along the pads it is within 0.5 mm."""
         across = squeezed_offset(shape, held.yaw_deg)
         if not self._offsets:
             return replace(held, shape=shape, offset=(held.offset[0], across, held.offset[2]))
-        seen = np.mean(self._offsets, axis=0)
+        seen = np.mean(self._offsets, axis=0) + np.asarray(SHOW_TO_INSERT_DRIFT)
         return replace(held, shape=shape, offset=(float(seen[0]), across, float(seen[2])))
 
     def _state(self) -> MotionState:
