@@ -5,8 +5,9 @@
 
 The experimenter's trace (``tamp.bench.grip_trace``): after every action, where the piece the
 picker last held truly sits in the TCP frame, its tilt, and the finger opening the robot
-measures. Seed 8 of bench/drake_world.py drops its first piece at the show that follows a
-failed insertion; the trace shows how.
+measures. On seed 8 of bench/drake_world.py the circular sector tilts 13 degrees in the
+fingers before its insertion (which still goes in), and every piece slides along the pads
+between its shows and its insertion (the drift the world aims for, ``SHOW_TO_INSERT_DRIFT``).
 """
 
 from __future__ import annotations

@@ -31,7 +31,7 @@ def test_the_first_committed_pushes_rerun() -> None:
 def test_the_committed_sweep_agrees_and_every_disagreement_is_a_true_pass() -> None:
     # Physical insertion against the outlines (upright: the piece's tilt in the hand taken
     # out) over offsets 0 to 4 mm and turns 0 to 10 degrees, four shapes, two of them
-    # non-convex. The target is 95%; measured 92.7% (bench/results/insertion.md):
+    # non-convex. The target is 95%; measured 94.8% (bench/results/insertion.md):
     # the compliant pieces squeeze through at up to 1.9 mm and 5 degrees where the outlines
     # say misaligned. What must hold: the robot never feels a pass that did not happen.
     rows = json.loads(RESULTS.read_text())["trials"]
