@@ -73,6 +73,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/sim.py
 	$(BIN)/python bench/insertion.py --shapes hexagon,triangle,cross,star5
 	$(BIN)/python bench/drake_world.py --episodes 10 --pieces 10 --seed 0
+	$(BIN)/python bench/drake_world.py --episodes 10 --pieces 10 --seed 0 --disturbance 5
 	$(BIN)/python bench/grip_trace.py
 	$(BIN)/python bench/replay.py
 	$(BIN)/python bench/pomdp_decisions.py --episodes 10 --simulations 300

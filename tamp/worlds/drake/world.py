@@ -78,9 +78,8 @@ along the approach axis) between where the shows see it and the insertion: the a
 to neutral, to the cavity and down to the standoff. Measured by the experimenter (the true
 piece in the TCP frame, as bench/results/grip-trace.md lists it) on the ten shapes of seed
 0: along -0.0 (cross, star6) to -2.0 mm, mean -1.2; down +0.8 to +2.3 mm, mean +1.0; the
-shows themselves see it to 0.5 mm. The robot
-expects the mean: like a calibrated sensor offset, it is a property of this gripper and these
-motions, not of the episode."""
+shows themselves see it to 0.5 mm. The robot expects the mean: like a calibrated sensor
+offset, it is a property of this gripper and these motions, not of the episode."""
 HELD_OPENING = 0.003
 """m: fingers closed to less than this from the centre line hold nothing (the narrowest
 grip of any piece leaves each pad more than 7 mm out)."""
