@@ -11,12 +11,12 @@ the insertion search, until it falls. The truth is read here only, through the f
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 from tamp.domain.actions import Action
 from tamp.executive.events import Episode
 from tamp.executive.loop import ExecutiveConfig, run_episode
+from tamp.sim.insertion import tilt_deg
 from tamp.worlds.drake import DrakeConfig, DrakeWorld
 
 
@@ -77,7 +77,7 @@ def trace_episode(
                 step=len(samples) + 1, action=str(action), held=held == label[-1],
                 opening_mm=1000 * world.sim.gripper_opening(),
                 along_mm=float(p[0]), across_mm=float(p[1]), depth_mm=float(p[2]),
-                tilt_deg=math.degrees(math.acos(min(1.0, cos_tilt))),
+                tilt_deg=tilt_deg(cos_tilt),
                 sim_time_s=world.sim.time,
             )
         )  # fmt: skip

@@ -24,6 +24,7 @@ from tamp.errors import TampError
 from tamp.io import write_atomic
 from tamp.motion.model import held_pose_in_tcp
 from tamp.motion.types import Arm, HeldPiece, Motion, MotionState, PoseKind
+from tamp.processes import Terminated
 from tamp.sim import station as st
 from tamp.sim.scenario import CameraParams, MeshcatConfig, PiecePose, Scenario
 
@@ -133,8 +134,6 @@ def _serve(serve_s: float | None) -> None:
 
     Only the wait: a Ctrl-C before it (while the motions are drawn or the file written) is the
     command's interrupt, and SIGTERM is never a normal stop."""
-    from tamp.processes import Terminated
-
     try:
         if serve_s is None:
             while True:

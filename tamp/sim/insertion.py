@@ -119,6 +119,12 @@ def shadow(shape: str, X_CP: RigidTransform) -> Polygon | MultiPolygon:
     return unary_union(parts)
 
 
+def tilt_deg(r_zz: float) -> float:
+    """Degrees between a rotated frame's z axis and the original's, from the rotation
+    matrix's zz entry (clipped: rounding can put it a hair past 1)."""
+    return math.degrees(math.acos(max(-1.0, min(1.0, float(r_zz)))))
+
+
 def judge(
     piece_shape: str,
     X_WP: RigidTransform,
@@ -130,7 +136,7 @@ def judge(
     of another shape whose shadow fits is ``WRONG_SHAPE`` unless ``accept_other_shapes``."""
     X_CP = X_WC.inverse().multiply(X_WP)
     R, p = X_CP.rotation().matrix(), X_CP.translation()
-    tilt = math.degrees(math.acos(max(-1.0, min(1.0, float(R[2, 2])))))
+    tilt = tilt_deg(R[2, 2])
     bottom, top = prism_vertices(piece_shape)
     lowest = float(min(((R @ v.T).T + p)[:, 2].min() for v in (bottom, top)))
     period = 360.0 / get_shape(piece_shape).symmetry

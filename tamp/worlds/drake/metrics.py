@@ -16,6 +16,7 @@ from pydrake.math import RigidTransform
 
 from tamp.domain.scene import TABLE_TOP_Z
 from tamp.domain.shapes import PIECE_HEIGHT, get_shape
+from tamp.sim.insertion import tilt_deg
 from tamp.sim.truth import GroundTruth
 from tamp.worlds.disturbances import Disturbances
 from tamp.worlds.drake.touch import Search
@@ -24,12 +25,6 @@ ON_TABLE = 0.01
 """m: a piece whose centroid is within this of its resting height lies on the table."""
 REST_Z = TABLE_TOP_Z + PIECE_HEIGHT / 2
 """m: the centroid height of a piece lying flat on the table."""
-
-
-def _tilt_deg(r_zz: float) -> float:
-    """The angle (degrees) between a rotated z axis and the original, from the rotation
-    matrix's zz entry."""
-    return math.degrees(math.acos(max(-1.0, min(1.0, float(r_zz)))))
 
 
 @dataclass
@@ -97,7 +92,7 @@ class Metrics:
                 blob, cavity, shape,
                 offset_mm=1000 * float(math.hypot(p[0], p[1])),
                 angle_deg=(yaw + period / 2) % period - period / 2,
-                tilt_deg=_tilt_deg(R[2, 2]),
+                tilt_deg=tilt_deg(R[2, 2]),
                 start_pose=X_WP, cavity_pose=X_WC,
             )  # fmt: skip
         self.insertions.append(record)
@@ -134,7 +129,7 @@ class Metrics:
             if z < TABLE_TOP_Z - PIECE_HEIGHT:
                 where = "fallen off the table"
             elif abs(z - REST_Z) < ON_TABLE:
-                tilt = _tilt_deg(X.rotation().matrix()[2, 2])
+                tilt = tilt_deg(X.rotation().matrix()[2, 2])
                 where = f"on the table at ({x:.3f}, {y:.3f}) m, tilted {tilt:.0f} deg"
             else:
                 where = (
