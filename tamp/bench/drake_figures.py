@@ -38,6 +38,7 @@ def drake_figures(
     world: DrakeWorld, episode: Episode, wall_s: float, cpu_s: float
 ) -> dict[str, Any]:
     sim = world.sim.stats
+    world.metrics.finish()
     insertions = [r.as_dict() for r in world.metrics.insertions]
     for record, p in zip(insertions, predicted_insertions(episode), strict=False):
         record["predicted"] = round(p, 6)

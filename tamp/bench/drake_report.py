@@ -186,15 +186,20 @@ def report_lines(
         for loss in _world(r).get("losses", [])
     ] or ["- none"]
     wrong = [i for i in attempts if i["sensed_in"] != i["true_in"]]
+    late = [i for i in wrong if i["sensed_in"] and i.get("in_ball_at_end")]
     lines += [
         "",
         f"Sensed against true outcome: {len(attempts) - len(wrong)} of {len(attempts)} "
-        "insertions were sensed as they really ended (in the ball or not).",
+        "insertions were sensed as they really ended (in the ball or not) at the release "
+        f"check, just after the fingers opened; {len(late)} of the others were "
+        "sensed in, still sliding through the hole then, and inside the ball by the "
+        "episode's end.",
     ]
     lines += [
         f"- {i['blob']} into {i['cavity']}: sensed {'in' if i['sensed_in'] else 'not in'}, "
         f"truly {'in' if i['true_in'] else 'not in'} (deepest {i['deepest_mm']:.1f} mm, tilt "
-        f"{i['tilt_deg']:.1f} deg)"
+        f"{i['tilt_deg']:.1f} deg; bottom {i['true_depth_mm']:.1f} mm past the collar"
+        f"{', in the ball by the end' if i.get('in_ball_at_end') else ''})"
         for i in wrong
     ]
     return lines

@@ -88,17 +88,17 @@ class GoalResolver:
         self.rng = rng
         self.cavities = poses.cavity_ids()
         self.squeeze = {shape: poses.squeeze_angle(shape) for shape in self.cavities}
-        self.yaws: dict[str | None, tuple[list[float], list[float]]] = {
-            shape: poses.grasp_yaws(
+        self.tiers: dict[str | None, list[list[float]]] = {
+            shape: poses.grasp_tiers(
                 TablePiece("", 0.0, 0.0, 0.0, shape),
                 None if shape is None else self.squeeze[shape],
             )
             for shape in [*self.cavities, None]
         }
 
-    def _yaws(self, piece: TablePiece) -> tuple[list[float], list[float]]:
-        """``poses.grasp_yaws`` of the piece's shape (they do not depend on its pose)."""
-        return self.yaws[piece.shape]
+    def _tiers(self, piece: TablePiece) -> list[list[float]]:
+        """``poses.grasp_tiers`` of the piece's shape (they do not depend on its pose)."""
+        return self.tiers[piece.shape]
 
     # --- helpers ----------------------------------------------------------------------------
 
@@ -268,8 +268,8 @@ class GoalResolver:
                 f"({piece.x:.3f}, {piece.y:.3f}) (the reachable table region is about "
                 "x 0.55..0.90, y -0.30..0.55)",
             )
-        preferred, fallback = self._yaws(piece)
-        for yaws in (preferred, fallback):
+        tiers = self._tiers(piece)
+        for yaws in tiers:
             options: list[tuple[Candidate, Array | None]] = []
             for yaw in yaws:
                 grasps = poses.roll_to(model, base_grasp, poses.tcp_over_piece(piece, yaw, 0.0))
@@ -301,7 +301,8 @@ class GoalResolver:
         height = poses.PRE_GRASP_HEIGHT if pre else 0.0
         base = base_pre if pre and base_pre is not None else base_grasp
         with model.relaxed([] if pre else relax):
-            for yaw in preferred[:FALLBACK_IK_TRIES]:
+            across = [a for tier in tiers[:-1] for a in tier]  # the narrowest width's rolls
+            for yaw in across[:FALLBACK_IK_TRIES]:
                 if time.perf_counter() > deadline:
                     break
                 X = poses.tcp_over_piece(piece, yaw, height)
@@ -316,7 +317,7 @@ class GoalResolver:
         raise MotionError(
             MotionFailure.UNREACHABLE,
             f"no collision-free top-down grasp of {piece.label!r} at ({piece.x:.3f}, "
-            f"{piece.y:.3f}) for any of {len(preferred) + len(fallback)} rolls (a neighbour "
+            f"{piece.y:.3f}) for any of {sum(map(len, tiers))} rolls (a neighbour "
             "too close to the fingers, or the other arm in the way)",
         )
 
@@ -332,8 +333,7 @@ class GoalResolver:
         if R[2, 2] > -0.99 or np.linalg.norm(X.translation() - above) > NEAR:
             return None
         yaw = math.atan2(R[1, 0], R[0, 0]) - math.radians(piece.yaw_deg)
-        preferred, fallback = self._yaws(piece)
-        rolls = [a for a in preferred + fallback if abs(poses.wrap(a - yaw)) < 0.02]
+        rolls = [a for tier in self._tiers(piece) for a in tier if abs(poses.wrap(a - yaw)) < 0.02]
         if not rolls:
             return None
         target = poses.tcp_over_piece(piece, rolls[0], 0.0)

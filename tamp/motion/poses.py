@@ -24,8 +24,9 @@ is computed once and cached (``tamp.motion.cache``).
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from types import MappingProxyType
 from typing import Any
 
 import numpy as np
@@ -75,6 +76,17 @@ GRID_STEP = 0.10
 """The top-down seed grid covers the camera's table region with a margin."""
 FALLBACK_ROLL_STEP_DEG = 15.0
 """When no grasp across the narrowest width is clear, other rolls are tried in these steps."""
+STEADY_GRASP_YAW_DEG: Mapping[str, float] = MappingProxyType({"trapezoid": 0.0})
+"""Shapes whose two grasps across the narrowest width (the gripper's half turn apart) do not
+hold alike, and the held yaw (``HeldPiece.yaw_deg``, modulo the shape's period) of the one
+that holds steady: it is preferred, the other half turn comes first among the fallbacks.
+Measured by the experimenter (the true piece in the TCP frame after each step, seeds 1 and 4
+and the trapezoid's one-piece seed): the trapezoid held at 180 degrees tilts about the
+squeeze axis while the arms wait at neutral and the catcher turns the ball, to 4.2 and 5.2
+degrees by the cavity, and jams there; held at 0 it stays within 1.6 and goes in at the first
+push. The other shapes without a half-turn symmetry held alike both ways on seed 1 (the
+circular sector 7.5 degrees by the cavity either way; pentagon, trapezium, star5 and
+triangle under 3)."""
 
 
 def cache_constants() -> dict[str, Any]:
@@ -143,9 +155,16 @@ def _unique_angles(angles: Sequence[float]) -> list[float]:
 
 def grasp_yaws(piece: TablePiece, squeeze: float | None = None) -> tuple[list[float], list[float]]:
     """Held-piece yaws (rad; ``HeldPiece.yaw_deg`` in radians) for a grasp of ``piece``:
-    the preferred ones (across the narrowest width, with every symmetric equivalent and the
-    gripper's half turn), then fallbacks at other rolls. ``squeeze``: the shape's
-    ``squeeze_angle`` when already known."""
+    the preferred ones, then the fallbacks (``grasp_tiers``' first tier, then the others)."""
+    first, *rest = grasp_tiers(piece, squeeze)
+    return first, [a for tier in rest for a in tier]
+
+
+def grasp_tiers(piece: TablePiece, squeeze: float | None = None) -> list[list[float]]:
+    """Held-piece yaws (rad) for a grasp of ``piece`` in tiers, each tried before the next:
+    across the narrowest width, with every symmetric equivalent and the gripper's half turn
+    (for a shape of ``STEADY_GRASP_YAW_DEG`` the steady half turn, then the other); then
+    fallbacks at other rolls. ``squeeze``: the shape's ``squeeze_angle`` when known."""
     period = symmetry_period(piece.shape)
     if squeeze is None or piece.shape is None:
         squeeze = squeeze_angle(piece.shape) if piece.shape is not None else 0.0
@@ -156,8 +175,18 @@ def grasp_yaws(piece: TablePiece, squeeze: float | None = None) -> tuple[list[fl
     fallback = _unique_angles(
         [alpha + i * step + m * math.pi for i in range(1, round(math.pi / step)) for m in (0, 1)]
     )
-    both = _unique_angles(preferred + fallback)
-    return preferred, both[len(preferred) :]
+    rest = _unique_angles(preferred + fallback)[len(preferred) :]
+    steady = STEADY_GRASP_YAW_DEG.get(piece.shape or "")
+    if steady is None:
+        return [preferred, rest]
+    holds = [a for a in preferred if _same_class(a, math.radians(steady), period)]
+    return [holds, [a for a in preferred if a not in holds], rest]
+
+
+def _same_class(a: float, b: float, period: float) -> bool:
+    """Angles ``a`` and ``b`` (rad) are equal modulo ``period``."""
+    d = (a - b) % period
+    return min(d, period - d) < 1e-6
 
 
 def tcp_over_piece(piece: TablePiece, held_yaw: float, height: float) -> RigidTransform:

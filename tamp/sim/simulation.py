@@ -44,7 +44,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.trajectories import Trajectory
 
 from tamp.arrays import vec
-from tamp.errors import TampError
+from tamp.errors import TampError, one_line
 from tamp.sim import station as st
 from tamp.sim.controllers import ArmController, ArmDynamics, Control, Reference, arm_gains
 from tamp.sim.controllers import set_pd_gains as set_arm_gains
@@ -73,6 +73,11 @@ INSIDE_DEPTH = 0.01
 Guard = Callable[[np.ndarray, float], "np.ndarray | None"]
 """A guarded move's check (``SimStation.follow``): measured joints and seconds since the
 start -> None to go on, or the joints to hold from now on."""
+
+
+class DivergedError(TampError):
+    """The contact solver produced a non-finite state (Drake stops the step): the scene can
+    no longer be simulated, so whatever runs in it ends here."""
 
 
 @dataclass(frozen=True)
@@ -459,7 +464,14 @@ class SimStation:
             t0 = self.time
             t1 = min(t_end, t0 + CHECK_PERIOD)
             w0, c0 = time.perf_counter(), time.process_time()
-            self.simulator.AdvanceTo(t1)
+            try:
+                self.simulator.AdvanceTo(t1)
+            except RuntimeError as e:
+                if "non-finite" not in str(e):
+                    raise
+                raise DivergedError(
+                    f"the physics diverged at {self.time:.2f} s simulated ({one_line(str(e))})"
+                ) from e
             stats.wall_time += time.perf_counter() - w0
             stats.cpu_time += time.process_time() - c0
             stats.sim_time += self.time - t0

@@ -220,12 +220,22 @@ def test_the_squeeze_angle_is_across_the_narrowest_width() -> None:
 
 @pytest.mark.parametrize(("shape", "count"), [("cross", 4), ("star8", 8), ("trapezoid", 2)])
 def test_grasp_rolls_are_the_symmetric_equivalents(shape: str, count: int) -> None:
-    preferred, fallback = poses.grasp_yaws(TablePiece("d", 0, 0, 0, shape))
+    tiers = poses.grasp_tiers(TablePiece("d", 0, 0, 0, shape))
+    preferred = [a for tier in tiers[:-1] for a in tier]
+    fallback = tiers[-1]
     assert len(preferred) == count
     steps = {round(math.degrees(poses.wrap(a - preferred[0])) % 360, 6) for a in preferred}
     period = 360 / get_shape(shape).symmetry
     assert all(round(s % min(period, 180), 6) in (0.0, round(min(period, 180), 6)) for s in steps)
     assert not {round(a, 6) for a in preferred} & {round(a, 6) for a in fallback}
+
+
+def test_the_trapezoid_prefers_its_steady_half_turn() -> None:
+    # Held at 0 degrees it stays upright in the fingers; at 180 it tilts (STEADY_GRASP_YAW_DEG).
+    steady, other, rest = poses.grasp_tiers(TablePiece("d", 0, 0, 0, "trapezoid"))
+    assert [round(math.degrees(a)) % 360 for a in steady + other] == [0, 180]
+    preferred, fallback = poses.grasp_yaws(TablePiece("d", 0, 0, 0, "trapezoid"))
+    assert preferred == steady and fallback == other + rest
 
 
 def test_roll_to_turns_joint_7_only(planner: Any) -> None:

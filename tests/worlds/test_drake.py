@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
+import numpy as np
 import pytest
 from pydrake.math import RigidTransform
 
-from tamp.domain.actions import Action
+from tamp.domain.actions import Action, ObserveTable, Pick
+from tamp.domain.observations import Outcome
 from tamp.domain.scene import TABLE_TOP_Z, TABLE_X
 from tamp.domain.shapes import PIECE_HEIGHT
 from tamp.executive.events import ReplanEvent, ReplanReason
@@ -90,6 +93,41 @@ def test_a_piece_knocked_off_the_table_ends_the_episode_as_lost() -> None:
     assert [(x["event"], x["where"]) for x in world.metrics.losses] == [
         ("given up", "fallen off the table")
     ]
+
+
+@pytest.mark.slow
+def test_a_jammed_piece_is_set_down_where_it_lay_and_picked_again() -> None:
+    with DrakeWorld(DrakeConfig(pieces=1, seed=ONE_PIECE_SEED)) as world:
+        world.reset()
+        world.execute(ObserveTable())
+        (label,) = world.sim.pieces
+        lay = world.sim.truth.piece_pose(label).translation()
+        assert world.execute(Pick("d1")).success
+        jammed = Outcome(False, message="stuck", pose_error=True)
+        out = world._set_down("d1", jammed)
+        assert out.dropped and out.pose_error and not out.lost, out
+        assert world.stats.set_downs == 1 and world.sim.truth.held_piece() is None
+        # On the table, flat, where it lay (the experimenter's truth), and picked again.
+        X = world.sim.truth.piece_pose(label)
+        assert abs(X.translation()[2] - lay[2]) < 2e-3 and X.rotation().matrix()[2, 2] > 0.99
+        assert np.linalg.norm(X.translation()[:2] - lay[:2]) < 0.01
+        assert world.execute(Pick("d1")).success
+
+
+@pytest.mark.slow
+def test_physics_that_diverge_end_the_episode_as_one_clean_failure() -> None:
+    # A non-finite pose is what Drake stops on when the contact solver blows up.
+    def blow_up(world: DrakeWorld, action: Action, phase: str) -> None:
+        if phase == "lifted":
+            label = world.sim.truth.held_piece()
+            assert label is not None
+            world.sim.truth.set_piece_pose(label, RigidTransform([math.nan, 0.0, 1.0]))
+
+    with DrakeWorld(DrakeConfig(pieces=1, seed=ONE_PIECE_SEED), fault=blow_up) as world:
+        episode = run_episode(world, HTN)
+    s = episode.summary
+    assert not s.success and "the physics diverged" in s.failure, s.failure
+    assert world.stats.diverged == 1
 
 
 def test_tamp_run_drake_writes_the_log_and_replay_and_counts_actions_of_the_plan(

@@ -10,8 +10,9 @@ Every domain action is a physical behaviour:
 * ``observe_table``: a render of the camera (a window of noisy Kinect frames) through the
   table pipeline; blob ids are kept across looks by an assignment per colour (``tracking``);
 * ``pick``: pre-grasp, descend, close, lift; the finger encoders tell whether it holds (closed
-  to nothing: a miss; closing on after the lift: a slip); then the world looks at the table
-  again to find where the piece lies now;
+  to nothing at the close: a miss; after the lift: a slip; closed on by 2 mm with the piece
+  still between the pads: it moved in the fingers, the shows of it are forgotten); after a
+  miss or a slip the world looks at the table again to find where the piece lies now;
 * ``show_blob``: the picker is at SHOW; the piece is sought where the planned grasp puts it,
   its face compared in the plane of that planned pose, so the measured rotation is the turn of
   the piece in the hand from the planned grasp, its centroid gives the piece's place along the
@@ -22,7 +23,8 @@ Every domain action is a physical behaviour:
 * ``insert``: the picker brings the piece above the cavity, pushes with a force limit and
   searches along the pads by touch (``touch``): the contact geometry of the hollow ball
   decides whether the piece passes, the arm's joint encoders tell the robot. In: the fingers
-  open and the piece drops through; not in: the picker backs out still holding it.
+  open and the piece drops through; not in: the picker backs out still holding it, and
+  after a partial jam puts it back on the table where it was picked, to grasp it again.
 
 The episode starts from pixels: ``DrakeWorld.start`` renders the table and builds the
 planning ``Instance`` from what perception saw, with no truth in it. The simulator's truth

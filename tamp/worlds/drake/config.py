@@ -67,6 +67,8 @@ class DrakeStats:
     grasp_failures: int = 0
     slips: int = 0
     """Grasps that held at the close and were empty after the lift (the fingers closed on)."""
+    shifts_in_hand: int = 0
+    """Times the fingers closed on by ``SLIP_CLOSE`` with the piece still between them."""
     insertions: int = 0
     insert_failures: int = 0
     jams: int = 0
@@ -74,9 +76,13 @@ class DrakeStats:
     search_steps: int = 0
     drops: int = 0
     """Pieces the robot lost from the hand (sensed by the finger opening)."""
+    set_downs: int = 0
+    """Pieces put back on the table after a partial jam, to be grasped again."""
     lost: int = 0
     """Pieces given up: not in sight after a miss or a drop, or missed again and again."""
     disturbances: int = 0
+    diverged: int = 0
+    """1 when the physics diverged (``DivergedError``) and ended the episode."""
     actions: int = 0
     true_wrong_insertions: int = 0
     """Pieces that went into another shape's cavity (truth, for the report)."""

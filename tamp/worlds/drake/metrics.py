@@ -44,9 +44,13 @@ class InsertionRecord:
     pushes: int = 0
     deepest_mm: float = 0.0
     true_in: bool = False
-    """The piece really fell inside the ball."""
+    """The piece was really inside the ball at the release check (``RELEASE_WAIT`` after the
+    fingers opened)."""
     true_depth_mm: float = math.nan
-    """How far the piece's bottom really got past the collar (at the end of the search)."""
+    """How far the piece's bottom really got past the collar (at that check)."""
+    in_ball_at_end: bool = False
+    """The piece was inside the ball when the episode ended (``Metrics.finish``): one that
+    was still sliding through the hole at the check may have fallen in since."""
     start_pose: RigidTransform | None = field(default=None, repr=False, compare=False)
     """X_WP at the start of the search (the true pose; not in ``as_dict``)."""
     cavity_pose: RigidTransform | None = field(default=None, repr=False, compare=False)
@@ -75,6 +79,7 @@ class Metrics:
         """Every drop and every piece given up: where it truly lies (for the report)."""
         self._label: str | None = None
         self._labels: dict[str, str] = {}  # blob -> the true piece it was when last held
+        self._inserted: list[str | None] = []  # the true piece of each insertion record
 
     def before_insert(self, blob: str, cavity: str, X_WC: RigidTransform) -> InsertionRecord:
         label = self.truth.held_piece()
@@ -96,7 +101,14 @@ class Metrics:
                 start_pose=X_WP, cavity_pose=X_WC,
             )  # fmt: skip
         self.insertions.append(record)
+        self._inserted.append(label)
         return record
+
+    def finish(self) -> None:
+        """At the episode's end: which inserted pieces are inside the ball now."""
+        inside = self.truth.in_ball()
+        for record, label in zip(self.insertions, self._inserted, strict=True):
+            record.in_ball_at_end = label is not None and label in inside
 
     def after_insert(self, record: InsertionRecord, search: Search) -> InsertionRecord:
         record.sensed_in = search.went_in

@@ -53,3 +53,19 @@ def assign(blobs: Sequence[PerceivedBlob], known: dict[str, Tracked]) -> dict[st
             if cost[r, c] <= RELOCATE_DISTANCE:
                 out[ids[r]] = seen[c]
     return out
+
+
+def unclaimed(
+    blobs: Sequence[PerceivedBlob], known: dict[str, Tracked], label: str
+) -> PerceivedBlob | None:
+    """A blob of ``label``'s colour that no other known blob accounts for, the nearest to
+    where ``label`` was: a dropped piece can land farther than RELOCATE_DISTANCE away (from
+    the SHOW pose, a third of a metre beyond the pieces). None when there is none."""
+    found = assign(blobs, {k: t for k, t in known.items() if k != label})
+    taken = {id(b) for b in found.values()}
+    colour = known[label].colour
+    free = [b for b in blobs if b.colour == colour and id(b) not in taken]
+    if not free:
+        return None
+    where = np.asarray(known[label].position)
+    return min(free, key=lambda b: float(np.linalg.norm(np.subtract(resting_point(b), where))))

@@ -5,9 +5,10 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import replace
 from pathlib import Path
+from types import MappingProxyType
 from typing import assert_never
 
 import numpy as np
@@ -53,21 +54,27 @@ from tamp.perception.pipeline import Pipeline
 from tamp.sim import station as st
 from tamp.sim.recording import start_meshcat
 from tamp.sim.scenario import CameraParams, Scenario
-from tamp.sim.simulation import SimConfig, SimStation
+from tamp.sim.simulation import DivergedError, SimConfig, SimStation
 from tamp.worlds.drake.config import DrakeConfig, DrakeStats, kit_and_layout
 from tamp.worlds.drake.metrics import InsertionRecord, Metrics
 from tamp.worlds.drake.touch import Push, Search, Toucher
-from tamp.worlds.drake.tracking import Tracked, assign
+from tamp.worlds.drake.tracking import Tracked, assign, unclaimed
 from tamp.worlds.drake.user import Asker, SimulatedUser
 
 _FINE_KINDS = frozenset({PoseKind.GRASP, PoseKind.PRE_INSERT, PoseKind.INSERT})
-SHOW_CORRECTION = 0.0
-"""Weight of the shows' fused rotation in correcting the planned grasp before an insertion.
-Off: measured on held pieces, the shows' rotation relative to the planned grasp carries a bias
-of 0.1 to 1 degree on triangles, crosses and circular sectors, more than their in-hand turn,
-so correcting made their insertions worse (a ten-piece episode's circular sector jammed);
-only a star5 that turned 1.7 degrees in the fingers was helped. The touch search turns the
-wrist instead (``tamp.worlds.drake.touch``)."""
+SHOW_CORRECTION: Mapping[str, float] = MappingProxyType({"star5": 2.2})
+"""Per shape, the factor by which the shows' fused rotation (the piece's turn in the fingers
+from the planned grasp) turns the aim before an insertion; 0 for a shape not named. Measured
+on held pieces (the true turn in the TCP frame against the shows' estimate): the shows'
+rotation carries a bias of 0.1 to 1 degree on triangles, crosses and circular sectors, more
+than their in-hand turn, so correcting made their insertions worse (a circular sector jammed
+on seed 0, also when only turns of 1.5 degrees or more were corrected). A star5 turns as the
+fingers close, the shows see that to 0.1 degree (seed 3: 1.9 seen, 2.0 true), and it goes on
+turning the same way on the moves to the cavity, as much again and a little more (seeds 3
+and 5: 1.9 and 1.7 degrees seen, 4.5 and 3.8 by the push, where 0.4 and 0.1 remain with this
+factor); left alone it jammed at 7 of its 10 first pushes (2.1 to 4.4 degrees off, against
+the 2 its cavity forgives). The touch search turns the wrist for what remains
+(``tamp.worlds.drake.touch``)."""
 SERVO_ROUNDS = 3
 SERVO_TOLERANCE = 5e-4
 """rad: the joint error the world leaves at a grasp or an insertion."""
@@ -84,7 +91,9 @@ HELD_OPENING = 0.003
 """m: fingers closed to less than this from the centre line hold nothing (the narrowest
 grip of any piece leaves each pad more than 7 mm out)."""
 SLIP_CLOSE = 0.002
-"""m: fingers that closed this much further since the grasp have lost their piece."""
+"""m: fingers that closed this much further since the grasp, still kept apart by the piece,
+let it turn or slide between the pads (a jammed push does that to a star: measured, the
+piece still held 0.2 to 0.6 m above the table): what the shows saw of it is stale."""
 MISSES_BEFORE_LOST = 3
 """Grasps in a row that close on nothing where the camera sees the blob before the robot gives
 the piece up (it lies where the fingers cannot close on it: on its side, against the ball)."""
@@ -218,6 +227,9 @@ class DrakeWorld:
         except MotionError as e:
             self.stats.motion_failures += 1
             outcome = Outcome(False, message=str(e)[:300])
+        except DivergedError as e:  # nothing more can be simulated: end the episode
+            self.stats.diverged = 1
+            return Outcome(False, message=str(e)[:300], lost=True)
         if self.fault is not None:
             self.fault(self, action, "done")
         if self.metrics.disturb():
@@ -312,7 +324,8 @@ class DrakeWorld:
         """Bring the piece above the presented cavity, push and search by touch
         (``tamp.worlds.drake.touch``); in: open the fingers (the piece drops through) and
         retreat; not in: back out still holding it. ``pose_error`` says the piece entered
-        part of the way before it stuck (the shape is right, the pose is not)."""
+        part of the way before it stuck (the shape is right, the pose is not); then the piece
+        is set down where it was picked, to be grasped again (``_set_down``)."""
         if self._held is None or self._held_blob != blob:
             return Outcome(False, message=f"cannot insert {blob}: not held")
         if not self._holding(blob):
@@ -345,7 +358,8 @@ class DrakeWorld:
             f"{blob} does not go into the {shape} cavity: it {how} (deepest "
             f"{1000 * search.deepest:+.1f} mm past the rim, {len(search.pushes)} pushes)"
         )
-        return Outcome(False, message=detail, pose_error=search.partial)
+        failed = Outcome(False, message=detail, pose_error=search.partial)
+        return self._set_down(blob, failed) if search.partial else failed
 
     def probe_insertion(
         self, shape: str, shift: float, turn_deg: float
@@ -386,13 +400,50 @@ class DrakeWorld:
         self._held = self._held_blob = None
         self.sim.set_payload(0.0)
 
+    def _set_down(self, blob: str, failed: Outcome) -> Outcome:
+        """After a partial jam: put the piece back where it was picked, let go, lift and look
+        for it, so that its next pick is a fresh grip (a jammed search moves a piece between
+        the pads, and another search from that grip only moves it further: measured, a star5
+        8 to 10 mm along the pads and 18 to 30 degrees turned after one search, tilted 42 to
+        77 degrees after the next). The executive is told of a drop (the hand empty, both arms
+        at neutral) with the jam's ``pose_error``. Where the way down cannot be planned, the
+        hand keeps the piece and ``failed`` is returned as it is."""
+        try:
+            self._move(Arm.PICKER, Target.neutral())  # as for a pick: the ball out of the way
+            if self._catcher_away():
+                self._move(Arm.CATCHER, Target.neutral())
+            # Planned as a grasp of the piece's table twin with the hand empty and open: the
+            # held piece ends where the twin is drawn (the planner would see them collide).
+            open_hand = st.GRIPPER_OPEN[0]
+            for target in (Target.pre_grasp(blob), Target.grasp(blob)):
+                state = replace(self._state(spot=blob), held=None, gripper_opening=open_hand)
+                self._move(Arm.PICKER, target, state)
+        except MotionError:
+            return failed
+        self.stats.set_downs += 1
+        self.sim.open_gripper()
+        self._let_go()
+        self._move(Arm.PICKER, Target.lift())
+        message = f"{failed.message}; set down on the table to grasp again"
+        if not self._relocate(blob):
+            gone = Outcome(False, message=f"{message}, and not in sight", lost=True)
+            return self._give_up(blob, gone)
+        return replace(failed, message=message, dropped=True)
+
     def _holding(self, blob: str) -> bool:
-        """The fingers still hold ``blob``: it is the one taken and they have not closed on
-        (from the finger encoders)."""
+        """The fingers still hold ``blob``: it is the one taken and the finger encoders say
+        something still spans the pads. Fingers that closed on by ``SLIP_CLOSE`` while still
+        held moved the piece: the shows are forgotten and the grip's opening is the new one."""
         if self._held_blob != blob:
             return False
         opening = self.sim.gripper_opening()
-        return opening >= HELD_OPENING and opening > self._grip_opening - SLIP_CLOSE
+        if opening < HELD_OPENING:
+            return False
+        if opening < self._grip_opening - SLIP_CLOSE:
+            self.stats.shifts_in_hand += 1
+            self._grip_opening = opening
+            self._shows, self._offsets = [], []
+        return True
 
     def _missed(self, blob: str, why: str) -> Outcome:
         """Open, look for the blob again; give it up when the camera no longer sees it or
@@ -431,8 +482,12 @@ class DrakeWorld:
         return tuple(s for s in self.kit if s in self._remaining and get_shape(s).colour == colour)
 
     def _aligned(self, held: HeldPiece, shape: str) -> HeldPiece:
-        """The grasp corrected by the fused show rotations for ``shape`` (see ``_show``): a
-        turn theta about the piece's z (opposite the TCP's) is -theta about the TCP's z."""
+        """The grasp corrected by the fused show rotations for ``shape`` (see ``_show``), by
+        its ``SHOW_CORRECTION`` weight: a turn theta about the piece's z (opposite the TCP's)
+        is -theta about the TCP's z."""
+        weight = SHOW_CORRECTION.get(shape, 0.0)
+        if weight == 0.0:
+            return self._placed(held, shape)
         period = get_shape(shape).period_deg
         mean, var = 0.0, math.inf
         for seen in self._shows:
@@ -442,7 +497,7 @@ class DrakeWorld:
         if not math.isfinite(var):
             return self._placed(held, shape)
         turn = mean if mean <= period / 2 else mean - period
-        return self._placed(replace(held, yaw_deg=held.yaw_deg - SHOW_CORRECTION * turn), shape)
+        return self._placed(replace(held, yaw_deg=held.yaw_deg - weight * turn), shape)
 
     def _placed(self, held: HeldPiece, shape: str) -> HeldPiece:
         """Where ``held`` sits in the fingers as ``shape``: across the fingers where they
@@ -457,10 +512,13 @@ class DrakeWorld:
         seen = np.mean(self._offsets, axis=0) + np.asarray(SHOW_TO_INSERT_DRIFT)
         return replace(held, shape=shape, offset=(float(seen[0]), across, float(seen[2])))
 
-    def _state(self) -> MotionState:
+    def _state(self, spot: str | None = None) -> MotionState:
+        """What the motion planner is told: the blobs on the table where the world has seen
+        them, the held piece; ``spot``: the held blob also drawn where it was picked (to plan
+        putting it down there)."""
         pieces = []
         for k, t in self._blobs.items():
-            if k == self._held_blob:
+            if k == self._held_blob and k != spot:
                 continue
             shape, yaw = None, 0.0
             if t.best is not None:
@@ -475,10 +533,10 @@ class DrakeWorld:
             gripper_opening=self.sim.gripper_opening(),
         )
 
-    def _move(self, arm: Arm, target: Target) -> Motion:
+    def _move(self, arm: Arm, target: Target, state: MotionState | None = None) -> Motion:
         t0 = time.perf_counter()
         try:
-            motion = self.motion.plan_motion(self._state(), arm, target)
+            motion = self.motion.plan_motion(state or self._state(), arm, target)
         finally:
             self.stats.motion_s += time.perf_counter() - t0
             self.stats.motions += 1
@@ -530,10 +588,12 @@ class DrakeWorld:
         if self._catcher_away():
             self._move(Arm.CATCHER, Target.neutral())
         view = self._look()
-        found = assign(view.blobs, dict(self._blobs))
-        if blob not in found:
+        seen = assign(view.blobs, dict(self._blobs)).get(blob) or unclaimed(
+            view.blobs, self._blobs, blob
+        )
+        if seen is None:
             return False
-        self._blobs[blob].restart(found[blob])
+        self._blobs[blob].restart(seen)
         return True
 
     def _catcher_away(self) -> bool:
