@@ -185,9 +185,15 @@ def report_lines(
         for r in records
         for loss in _world(r).get("losses", [])
     ] or ["- none"]
+    return lines + _sensed_against_true(attempts)
+
+
+def _sensed_against_true(attempts: Sequence[dict[str, Any]]) -> list[str]:
+    """The insertions the robot sensed otherwise than they truly ended (the experimenter's
+    record), and which of its sensed passes were in the ball by the episode's end."""
     wrong = [i for i in attempts if i["sensed_in"] != i["true_in"]]
     late = [i for i in wrong if i["sensed_in"] and i.get("in_ball_at_end")]
-    lines += [
+    lines = [
         "",
         f"Sensed against true outcome: {len(attempts) - len(wrong)} of {len(attempts)} "
         "insertions were sensed as they really ended (in the ball or not) at the release "
