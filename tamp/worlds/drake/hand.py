@@ -24,11 +24,9 @@ the 2 its cavity forgives). The touch search turns the wrist for what remains
 SHOW_TO_INSERT_DRIFT = (-0.0012, 0.0, 0.0010)
 """m: how far a held piece slides in the fingers (TCP frame: along the pads, across them,
 along the approach axis) between where the shows see it and the insertion: the arm's moves
-to neutral, to the cavity and down to the standoff. Measured by the experimenter (the true
-piece in the TCP frame, as bench/results/grip-trace.md lists it) on the ten shapes of seed
-0: along -0.0 (cross, star6) to -2.0 mm, mean -1.2; down +0.8 to +2.3 mm, mean +1.0; the
-shows themselves see it to 0.5 mm. The robot expects the mean: like a calibrated sensor
-offset, it is a property of this gripper and these motions, not of the episode."""
+to neutral, to the cavity and down to the standoff. Measured on the ten shapes of seed 0:
+along -0.0 (cross, star6) to -2.0 mm, mean -1.2; down +0.8 to +2.3 mm, mean +1.0; the
+shows themselves see it to 0.5 mm. The robot expects the mean."""
 HELD_OPENING = 0.003
 """m: fingers closed to less than this from the centre line hold nothing (the narrowest
 grip of any piece leaves each pad more than 7 mm out)."""

@@ -54,6 +54,8 @@ class InsertionRecord:
     start_pose: RigidTransform | None = field(default=None, repr=False, compare=False)
     """X_WP at the start of the search (the true pose; not in ``as_dict``)."""
     cavity_pose: RigidTransform | None = field(default=None, repr=False, compare=False)
+    piece: str | None = field(default=None, repr=False, compare=False)
+    """The true piece held at the start (its scene label; not in ``as_dict``)."""
 
     @property
     def wrong_cavity(self) -> bool:
@@ -61,7 +63,7 @@ class InsertionRecord:
 
     def as_dict(self) -> dict[str, Any]:
         out = asdict(self)
-        del out["start_pose"], out["cavity_pose"]
+        del out["start_pose"], out["cavity_pose"], out["piece"]
         return out
 
 
@@ -77,13 +79,10 @@ class Metrics:
         self.insertions: list[InsertionRecord] = []
         self.losses: list[dict[str, str]] = []
         """Every drop and every piece given up: where it truly lies (for the report)."""
-        self._label: str | None = None
         self._labels: dict[str, str] = {}  # blob -> the true piece it was when last held
-        self._inserted: list[str | None] = []  # the true piece of each insertion record
 
     def before_insert(self, blob: str, cavity: str, X_WC: RigidTransform) -> InsertionRecord:
         label = self.truth.held_piece()
-        self._label = label
         if label is None:
             record = InsertionRecord(blob, cavity, None, math.nan, math.nan, math.nan)
         else:
@@ -98,26 +97,26 @@ class Metrics:
                 offset_mm=1000 * float(math.hypot(p[0], p[1])),
                 angle_deg=(yaw + period / 2) % period - period / 2,
                 tilt_deg=tilt_deg(R[2, 2]),
-                start_pose=X_WP, cavity_pose=X_WC,
+                start_pose=X_WP, cavity_pose=X_WC, piece=label,
             )  # fmt: skip
         self.insertions.append(record)
-        self._inserted.append(label)
         return record
 
     def finish(self) -> None:
         """At the episode's end: which inserted pieces are inside the ball now."""
         inside = self.truth.in_ball()
-        for record, label in zip(self.insertions, self._inserted, strict=True):
-            record.in_ball_at_end = label is not None and label in inside
+        for record in self.insertions:
+            record.in_ball_at_end = record.piece is not None and record.piece in inside
 
     def after_insert(self, record: InsertionRecord, search: Search) -> InsertionRecord:
         record.sensed_in = search.went_in
         record.partial = search.partial
         record.pushes = len(search.pushes)
         record.deepest_mm = 1000 * search.deepest
-        record.true_in = self._label is not None and self._label in self.truth.in_ball()
-        if self._label is not None and record.cavity_pose is not None and not record.true_in:
-            X_CP = record.cavity_pose.inverse().multiply(self.truth.piece_pose(self._label))
+        label = record.piece
+        record.true_in = label is not None and label in self.truth.in_ball()
+        if label is not None and record.cavity_pose is not None and not record.true_in:
+            X_CP = record.cavity_pose.inverse().multiply(self.truth.piece_pose(label))
             bottom = float(X_CP.translation()[2]) - PIECE_HEIGHT / 2
             record.true_depth_mm = -1000 * bottom
         return record

@@ -381,15 +381,9 @@ class DrakeWorld:
         at neutral) with the jam's ``pose_error``. Where the way down cannot be planned, the
         hand keeps the piece and ``failed`` is returned as it is."""
         try:
-            self._move(Arm.PICKER, Target.neutral())  # as for a pick: the ball out of the way
-            if self._catcher_away():
-                self._move(Arm.CATCHER, Target.neutral())
-            # Planned as a grasp of the piece's table twin with the hand empty and open: the
-            # held piece ends where the twin is drawn (the planner would see them collide).
-            open_hand = st.GRIPPER_OPEN[0]
+            self._arms_to_neutral()  # as for a pick: the ball out of the way
             for target in (Target.pre_grasp(blob), Target.grasp(blob)):
-                state = replace(self._state(spot=blob), held=None, gripper_opening=open_hand)
-                self._move(Arm.PICKER, target, state)
+                self._move(Arm.PICKER, target, self._state(set_down=blob))
         except MotionError:
             return failed
         self.stats.set_downs += 1
@@ -484,13 +478,15 @@ class DrakeWorld:
         seen = np.mean(self._offsets, axis=0) + np.asarray(SHOW_TO_INSERT_DRIFT)
         return replace(held, shape=shape, offset=(float(seen[0]), across, float(seen[2])))
 
-    def _state(self, spot: str | None = None) -> MotionState:
+    def _state(self, set_down: str | None = None) -> MotionState:
         """What the motion planner is told: the blobs on the table where the world has seen
-        them, the held piece; ``spot``: the held blob also drawn where it was picked (to plan
-        putting it down there)."""
+        them, the held piece and the finger opening. ``set_down``: the held blob drawn where
+        it was picked, the hand empty and open, so putting it down is planned as a grasp of
+        that twin (the held piece ends where the twin is; the planner would see them
+        collide)."""
         pieces = []
         for k, t in self._blobs.items():
-            if k == self._held_blob and k != spot:
+            if k == self._held_blob and k != set_down:
                 continue
             shape, yaw = None, 0.0
             if t.best is not None:
@@ -501,8 +497,8 @@ class DrakeWorld:
             picker=_joints(self.sim.arm_positions(st.PICKER)),
             catcher=_joints(self.sim.arm_positions(st.CATCHER)),
             pieces=tuple(pieces),
-            held=self._held,
-            gripper_opening=self.sim.gripper_opening(),
+            held=None if set_down else self._held,
+            gripper_opening=st.GRIPPER_OPEN[0] if set_down else self.sim.gripper_opening(),
         )
 
     def _move(self, arm: Arm, target: Target, state: MotionState | None = None) -> Motion:
@@ -556,9 +552,7 @@ class DrakeWorld:
         neutral: the picker over the table and the presented ball hide pieces from the camera
         (a piece dropped at the cavity lands under the ball). The executive's belief is told
         only of a drop (``Outcome.dropped``: both arms neutral). True if the camera found it."""
-        self._move(Arm.PICKER, Target.neutral())
-        if self._catcher_away():
-            self._move(Arm.CATCHER, Target.neutral())
+        self._arms_to_neutral()
         view = self._look()
         seen = assign(view.blobs, dict(self._blobs)).get(blob) or unclaimed(
             view.blobs, self._blobs, blob
@@ -567,6 +561,13 @@ class DrakeWorld:
             return False
         self._blobs[blob].restart(seen)
         return True
+
+    def _arms_to_neutral(self) -> None:
+        """The picker to neutral, then the catcher if it presents a cavity (the picker works
+        over the presented ball)."""
+        self._move(Arm.PICKER, Target.neutral())
+        if self._catcher_away():
+            self._move(Arm.CATCHER, Target.neutral())
 
     def _catcher_away(self) -> bool:
         q = self.sim.arm_positions(st.CATCHER)
